@@ -5,6 +5,7 @@
 //! A plain harness: each figure is the median of repeated timings.
 
 use ridelab::characteristic::Scales;
+use ridelab::lumped::Integrator;
 use ridelab::optimise::{Model, Objective, Problem, grid, optimise};
 use ridelab::vehicle::Vehicle;
 use std::hint::black_box;
@@ -73,11 +74,22 @@ fn main() {
             },
             3,
         );
+        // The cross-check integrator on the same problem.
+        let mut rk4 = Problem::default_for(model);
+        rk4.integrator = Integrator::RungeKutta4;
+        let obj_rk4 = Objective::new(&vehicle, rk4).expect("objective builds");
+        let t_eval_rk4 = median_s(
+            || {
+                black_box(obj_rk4.evaluate(black_box(scales), &mut ws));
+            },
+            100,
+        );
         println!(
-            "{:>7} car: simulation {:.3} ms, objective evaluation (10 s at 1 kHz + Wk weighting) {:.3} ms single, {:.3} ms per design in a batch of 4 (evaluate_many), SLSQP run {:.1} ms, 41 x 41 grid {:.3} s",
+            "{:>7} car: simulation {:.3} ms, objective evaluation (10 s at 1 kHz + Wk weighting) {:.3} ms single ({:.3} ms with RK4), {:.3} ms per design in a batch of 4 (evaluate_many), SLSQP run {:.1} ms, 41 x 41 grid {:.3} s",
             model.name(),
             t_sim * 1e3,
             t_eval * 1e3,
+            t_eval_rk4 * 1e3,
             t_batch * 1e3,
             t_opt * 1e3,
             t_grid

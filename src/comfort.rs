@@ -312,6 +312,35 @@ impl FrequencyWeighter {
             }
         }
     }
+
+    /// RMS of the weighted record, `a_w` (ISO 2631-1 eq 1), without forming it: by Parseval's
+    /// theorem the packed output `z' = IFFT_M(Z')` (1/M folded into `Z'`) has
+    /// `sum |z'_n|^2 = M sum |Z'_k|^2`, so `a_w^2 = (M / N) sum |Z'_k|^2 = sum |Z'_k|^2 / 2`.
+    /// Equals `rms` of [`FrequencyWeighter::apply`]'s output to rounding, at half the cost.
+    pub fn weighted_rms(&mut self, input: &[f64]) -> f64 {
+        assert_eq!(input.len(), self.len, "FrequencyWeighter::weighted_rms: input length");
+        match &mut self.plan {
+            Plan::Trivial => 0.0,
+            Plan::Even { p, q, forward, packed, scratch, .. } => {
+                for (z, pair) in packed.iter_mut().zip(input.chunks_exact(2)) {
+                    *z = Complex::new(pair[0], pair[1]);
+                }
+                forward.process_with_scratch(packed, scratch);
+                // Z'[k] = P[k] Z[k] + Q[k] conj Z[M-k], with Z[M] = Z[0].
+                let m = packed.len();
+                let mut sum = (p[0] * packed[0] + q[0] * packed[0].conj()).norm_sqr();
+                for k in 1..m {
+                    sum += (p[k] * packed[k] + q[k] * packed[m - k].conj()).norm_sqr();
+                }
+                (0.5 * sum).sqrt()
+            }
+            Plan::Odd { .. } => {
+                let mut output = vec![0.0; self.len];
+                self.apply(input, &mut output);
+                rms(&output)
+            }
+        }
+    }
 }
 
 /// Even length `N = 2M`, by the standard packing of a real record into half as many complex
@@ -339,22 +368,34 @@ fn weight_even(
     weighted: &mut [Complex<f64>],
     scratch: &mut [Complex<f64>],
 ) {
-    for (z, pair) in packed.iter_mut().zip(input.chunks_exact(2)) {
-        *z = Complex::new(pair[0], pair[1]);
-    }
-    forward.process_with_scratch(packed, scratch);
-
-    // k = 0 pairs Z[0] with Z[M] = Z[0]; k >= 1 pairs Z[k] with Z[M-k].
-    weighted[0] = p[0] * packed[0] + q[0] * packed[0].conj();
-    let mirrored = packed[1..].iter().rev();
-    for ((((w, &pk), &qk), &zk), zm) in weighted.iter_mut().zip(p).zip(q).zip(packed.iter()).skip(1).zip(mirrored) {
-        *w = pk * zk + qk * zm.conj();
-    }
+    packed_weighted_spectrum(input, p, q, forward, packed, weighted, scratch);
     inverse.process_with_scratch(weighted, scratch);
 
     for (pair, z) in output.chunks_exact_mut(2).zip(weighted.iter()) {
         pair[0] = z.re;
         pair[1] = z.im;
+    }
+}
+
+/// The packed transform `Z'` of the weighted record (see [`weight_even`]), into `weighted`.
+fn packed_weighted_spectrum(
+    input: &[f64],
+    p: &[Complex<f64>],
+    q: &[Complex<f64>],
+    forward: &dyn Fft<f64>,
+    packed: &mut [Complex<f64>],
+    weighted: &mut [Complex<f64>],
+    scratch: &mut [Complex<f64>],
+) {
+    for (z, pair) in packed.iter_mut().zip(input.chunks_exact(2)) {
+        *z = Complex::new(pair[0], pair[1]);
+    }
+    forward.process_with_scratch(packed, scratch);
+    // k = 0 pairs Z[0] with Z[M] = Z[0]; k >= 1 pairs Z[k] with Z[M-k].
+    weighted[0] = p[0] * packed[0] + q[0] * packed[0].conj();
+    let mirrored = packed[1..].iter().rev();
+    for ((((w, &pk), &qk), &zk), zm) in weighted.iter_mut().zip(p).zip(q).zip(packed.iter()).skip(1).zip(mirrored) {
+        *w = pk * zk + qk * zm.conj();
     }
 }
 

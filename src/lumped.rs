@@ -17,6 +17,7 @@
 use crate::characteristic::{Scales, Strut};
 use crate::road::{Profile, Track};
 use crate::vehicle::{AxlePosition, GRAVITY_M_S2, Vehicle};
+use serde::{Deserialize, Serialize};
 
 /// Vertical tyre: linear spring and damper that cannot pull (`F_z >= 0`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,22 +41,29 @@ impl VerticalTyre {
     }
 }
 
-/// Road input sampled for an RK4 run at constant speed: heights and vertical velocities at every
-/// half step, for both tracks. Built once and reused across design evaluations.
+/// Road heights (m) and vertical velocities (m/s) of both tracks at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RoadSample {
+    /// Left-track height (m).
+    pub z_left_m: f64,
+    /// Left-track vertical velocity (m/s).
+    pub zdot_left_m_s: f64,
+    /// Right-track height (m).
+    pub z_right_m: f64,
+    /// Right-track vertical velocity (m/s).
+    pub zdot_right_m_s: f64,
+}
+
+/// Road input sampled for a fixed-step run at constant speed: both tracks at every half step
+/// (RK4 evaluates the model at mid-steps). Built once and reused across design evaluations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoadInput {
     /// Time step (s).
     pub dt_s: f64,
     /// Number of full steps.
     pub steps: usize,
-    /// Left-track height (m) at t = j dt/2, j = 0..=2 steps.
-    pub z_left_m: Vec<f64>,
-    /// Left-track vertical velocity (m/s) at the same instants.
-    pub zdot_left_m_s: Vec<f64>,
-    /// Right-track height (m).
-    pub z_right_m: Vec<f64>,
-    /// Right-track vertical velocity (m/s).
-    pub zdot_right_m_s: Vec<f64>,
+    /// The road at t = j dt/2, j = 0..=2 steps.
+    pub samples: Vec<RoadSample>,
 }
 
 impl RoadInput {
@@ -63,31 +71,31 @@ impl RoadInput {
     /// starting at distance `x0_m`. Vertical road velocity is `V dz/dx` (the profile's slope).
     pub fn new(profile: &Profile, speed_m_s: f64, dt_s: f64, duration_s: f64, x0_m: f64) -> RoadInput {
         let steps = (duration_s / dt_s).round() as usize;
-        let n = 2 * steps + 1;
-        let mut r = RoadInput {
-            dt_s,
-            steps,
-            z_left_m: Vec::with_capacity(n),
-            zdot_left_m_s: Vec::with_capacity(n),
-            z_right_m: Vec::with_capacity(n),
-            zdot_right_m_s: Vec::with_capacity(n),
-        };
-        for j in 0..n {
-            let x = x0_m + speed_m_s * 0.5 * dt_s * j as f64;
-            r.z_left_m.push(profile.height_m(Track::Left, x));
-            r.zdot_left_m_s.push(speed_m_s * profile.slope(Track::Left, x));
-            r.z_right_m.push(profile.height_m(Track::Right, x));
-            r.zdot_right_m_s.push(speed_m_s * profile.slope(Track::Right, x));
-        }
-        r
+        let samples = (0..=2 * steps)
+            .map(|j| {
+                let x = x0_m + speed_m_s * 0.5 * dt_s * j as f64;
+                RoadSample {
+                    z_left_m: profile.height_m(Track::Left, x),
+                    zdot_left_m_s: speed_m_s * profile.slope(Track::Left, x),
+                    z_right_m: profile.height_m(Track::Right, x),
+                    zdot_right_m_s: speed_m_s * profile.slope(Track::Right, x),
+                }
+            })
+            .collect();
+        RoadInput { dt_s, steps, samples }
     }
 
-    /// A road input given directly as functions of time (used for analytic checks).
+    /// A road input given directly as functions of time, `z(t) -> (height m, velocity m/s)`, the
+    /// same on both tracks (used for analytic checks).
     pub fn from_fn(dt_s: f64, duration_s: f64, z: impl Fn(f64) -> (f64, f64)) -> RoadInput {
         let steps = (duration_s / dt_s).round() as usize;
-        let n = 2 * steps + 1;
-        let (z, zdot): (Vec<f64>, Vec<f64>) = (0..n).map(|j| z(0.5 * dt_s * j as f64)).unzip();
-        RoadInput { dt_s, steps, z_left_m: z.clone(), zdot_left_m_s: zdot.clone(), z_right_m: z, zdot_right_m_s: zdot }
+        let samples = (0..=2 * steps)
+            .map(|j| {
+                let (h, v) = z(0.5 * dt_s * j as f64);
+                RoadSample { z_left_m: h, zdot_left_m_s: v, z_right_m: h, zdot_right_m_s: v }
+            })
+            .collect();
+        RoadInput { dt_s, steps, samples }
     }
 }
 
@@ -104,6 +112,45 @@ pub struct RideResponse {
     pub travel_m: Vec<Vec<f64>>,
     /// Sprung-mass roll angle (rad); empty for the quarter car.
     pub roll_rad: Vec<f64>,
+}
+
+/// The outputs of a ride run at one instant: `W` wheels (1 for the quarter car, 2 for the half
+/// car, left then right).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RideSample<const W: usize> {
+    /// Sprung-mass vertical acceleration at its centre of gravity (m/s^2), gravity excluded.
+    pub body_accel_m_s2: f64,
+    /// Tyre loads (N).
+    pub tyre_force_n: [f64; W],
+    /// Suspension travel from static, compression positive (m), per strut.
+    pub travel_m: [f64; W],
+    /// Sprung-mass roll angle (rad); 0 for the quarter car.
+    pub roll_rad: f64,
+}
+
+impl RideResponse {
+    /// An empty response with room for `n` samples of `W` wheels.
+    fn with_capacity<const W: usize>(dt_s: f64, n: usize) -> RideResponse {
+        RideResponse {
+            dt_s,
+            body_accel_m_s2: Vec::with_capacity(n),
+            tyre_force_n: vec![Vec::with_capacity(n); W],
+            travel_m: vec![Vec::with_capacity(n); W],
+            roll_rad: if W > 1 { Vec::with_capacity(n) } else { Vec::new() },
+        }
+    }
+
+    /// Appends one sample.
+    fn push<const W: usize>(&mut self, s: &RideSample<W>) {
+        self.body_accel_m_s2.push(s.body_accel_m_s2);
+        for w in 0..W {
+            self.tyre_force_n[w].push(s.tyre_force_n[w]);
+            self.travel_m[w].push(s.travel_m[w]);
+        }
+        if W > 1 {
+            self.roll_rad.push(s.roll_rad);
+        }
+    }
 }
 
 /// Per-run constants of a model: static strut compression and tyre deflection (m), inverse
@@ -141,6 +188,25 @@ trait Batch<const N: usize, const B: usize, O> {
     fn derivative(&self, j: usize, y: &[[f64; N]; B]) -> ([[f64; N]; B], [O; B]);
 }
 
+/// Fixed-step time integrator of the lumped models.
+///
+/// Both are fourth order. Classical Runge-Kutta evaluates the model four times a step;
+/// Adams-Bashforth reuses the derivatives of the three previous steps and evaluates once, so a
+/// run costs about a quarter as much. At the 1 kHz default the modes of a vehicle (body about
+/// 1-2 Hz, wheel hop about 12 Hz, `|lambda dt| < 0.1`) sit deep inside both methods' stability
+/// regions (Adams-Bashforth 4: about 0.3 on the negative real axis, 0.43 on the imaginary axis).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Classical fourth-order Runge-Kutta (RK4), four model evaluations a step.
+    RungeKutta4,
+    /// Four-step Adams-Bashforth, one model evaluation a step (Hairer, Norsett and Wanner,
+    /// Solving ODEs I, section III.1): `y+ = y + dt/24 (55 f0 - 59 f1 + 37 f2 - 9 f3)`, started
+    /// with three RK4 steps.
+    #[default]
+    AdamsBashforth4,
+}
+
 /// Classical RK4 step of a [`Batch`] stepped in lockstep (the systems' dependency chains overlap
 /// in the processor, which is what makes a batch cheaper than `B` single runs). `k1 = f(j, y)` was
 /// already evaluated (it is also the output sample).
@@ -165,6 +231,47 @@ fn rk4_step<const N: usize, const B: usize, O, S: Batch<N, B, O>>(
     }
 }
 
+/// Integrates `sys` from `y` over `steps` full steps of `dt`; before each step `sample` sees the
+/// state, its derivative and the outputs at that instant (step index `i`, time `i dt`).
+#[inline(always)]
+fn integrate<const N: usize, const B: usize, O, S: Batch<N, B, O>>(
+    sys: &S,
+    y: &mut [[f64; N]; B],
+    steps: usize,
+    dt: f64,
+    integrator: Integrator,
+    mut sample: impl FnMut(usize, &[[f64; N]; B], &[[f64; N]; B], &[O; B]),
+) {
+    match integrator {
+        Integrator::RungeKutta4 => {
+            for i in 0..steps {
+                let (dy, o) = sys.derivative(2 * i, y);
+                sample(i, y, &dy, &o);
+                rk4_step(y, &dy, 2 * i, dt, sys);
+            }
+        }
+        Integrator::AdamsBashforth4 => {
+            // Derivatives of the three previous steps, newest first.
+            let mut f = [[[0.0; N]; B]; 3];
+            let h = dt / 24.0;
+            for i in 0..steps {
+                let (f0, o) = sys.derivative(2 * i, y);
+                sample(i, y, &f0, &o);
+                if i < 3 {
+                    rk4_step(y, &f0, 2 * i, dt, sys);
+                } else {
+                    for b in 0..B {
+                        for k in 0..N {
+                            y[b][k] += h * (55.0 * f0[b][k] - 59.0 * f[0][b][k] + 37.0 * f[1][b][k] - 9.0 * f[2][b][k]);
+                        }
+                    }
+                }
+                f = [f0, f[0], f[1]];
+            }
+        }
+    }
+}
+
 /// Quarter cars over one road, as a [`Batch`].
 struct QuarterBatch<'a, const B: usize> {
     cars: [&'a QuarterCar; B],
@@ -175,7 +282,7 @@ struct QuarterBatch<'a, const B: usize> {
 impl<const B: usize> Batch<4, B, f64> for QuarterBatch<'_, B> {
     #[inline(always)]
     fn derivative(&self, j: usize, y: &[[f64; 4]; B]) -> ([[f64; 4]; B], [f64; B]) {
-        let (zr, zr_dot) = (self.road.z_left_m[j], self.road.zdot_left_m_s[j]);
+        let RoadSample { z_left_m: zr, zdot_left_m_s: zr_dot, .. } = self.road.samples[j];
         let mut dy = [[0.0; 4]; B];
         let mut ft = [0.0; B];
         for b in 0..B {
@@ -195,8 +302,8 @@ struct HalfBatch<'a, const B: usize> {
 impl<const B: usize> Batch<8, B, [f64; 2]> for HalfBatch<'_, B> {
     #[inline(always)]
     fn derivative(&self, j: usize, y: &[[f64; 8]; B]) -> ([[f64; 8]; B], [[f64; 2]; B]) {
-        let r = self.road;
-        let (zl, zl_dot, zr, zr_dot) = (r.z_left_m[j], r.zdot_left_m_s[j], r.z_right_m[j], r.zdot_right_m_s[j]);
+        let RoadSample { z_left_m: zl, zdot_left_m_s: zl_dot, z_right_m: zr, zdot_right_m_s: zr_dot } =
+            self.road.samples[j];
         let mut dy = [[0.0; 8]; B];
         let mut ft = [[0.0; 2]; B];
         for b in 0..B {
@@ -265,53 +372,62 @@ impl QuarterCar {
         Consts::new(statics, self.sprung_mass_kg, self.unsprung_mass_kg, f64::INFINITY, f64::INFINITY)
     }
 
-    /// Runs the model over the left track of `road`, starting at rest in static equilibrium on the
-    /// road height at t = 0.
-    pub fn simulate(&self, road: &RoadInput) -> RideResponse {
-        let [r] = QuarterCar::simulate_batch([self], road);
+    /// Runs the model over the left track of `road` with `integrator`, starting at rest in static
+    /// equilibrium on the road height at t = 0.
+    pub fn simulate(&self, road: &RoadInput, integrator: Integrator) -> RideResponse {
+        let [r] = QuarterCar::simulate_batch([self], road, integrator);
         r
     }
 
     /// Runs `B` quarter cars (e.g. designs of an optimisation) over the same road in lockstep;
     /// each result equals its single [`QuarterCar::simulate`] run bit for bit.
-    pub fn simulate_batch<const B: usize>(cars: [&QuarterCar; B], road: &RoadInput) -> [RideResponse; B] {
-        let c: [Consts; B] = std::array::from_fn(|b| cars[b].consts());
-        let z_start = road.z_left_m[0];
-        let mut y = [[z_start, 0.0, z_start, 0.0]; B];
-        let n = road.steps;
-        let mut out: [RideResponse; B] = std::array::from_fn(|_| RideResponse {
-            dt_s: road.dt_s,
-            body_accel_m_s2: Vec::with_capacity(n),
-            tyre_force_n: vec![Vec::with_capacity(n)],
-            travel_m: vec![Vec::with_capacity(n)],
-            roll_rad: Vec::new(),
-        });
-        let sys = QuarterBatch { cars, consts: c, road };
-        for i in 0..n {
-            let j = 2 * i;
-            let (dy, f_tyre) = sys.derivative(j, &y);
+    pub fn simulate_batch<const B: usize>(
+        cars: [&QuarterCar; B],
+        road: &RoadInput,
+        integrator: Integrator,
+    ) -> [RideResponse; B] {
+        let mut out: [RideResponse; B] =
+            std::array::from_fn(|_| RideResponse::with_capacity::<1>(road.dt_s, road.steps));
+        QuarterCar::run_batch(cars, road, integrator, |_, s| {
             for b in 0..B {
-                out[b].body_accel_m_s2.push(dy[b][1]);
-                out[b].tyre_force_n[0].push(f_tyre[b]);
-                out[b].travel_m[0].push(y[b][2] - y[b][0]);
+                out[b].push(&s[b]);
             }
-            rk4_step(&mut y, &dy, j, road.dt_s, &sys);
-        }
+        });
         out
+    }
+
+    /// Runs `B` quarter cars over the same road in lockstep, handing `sink` the samples of every
+    /// step (step index, then one sample per car) instead of storing them.
+    #[inline]
+    pub fn run_batch<const B: usize>(
+        cars: [&QuarterCar; B],
+        road: &RoadInput,
+        integrator: Integrator,
+        mut sink: impl FnMut(usize, &[RideSample<1>; B]),
+    ) {
+        let c: [Consts; B] = std::array::from_fn(|b| cars[b].consts());
+        let z_start = road.samples[0].z_left_m;
+        let mut y = [[z_start, 0.0, z_start, 0.0]; B];
+        let sys = QuarterBatch { cars, consts: c, road };
+        integrate(&sys, &mut y, road.steps, road.dt_s, integrator, |i, y, dy, f_tyre| {
+            let s = std::array::from_fn(|b| RideSample {
+                body_accel_m_s2: dy[b][1],
+                tyre_force_n: [f_tyre[b]],
+                travel_m: [y[b][2] - y[b][0]],
+                roll_rad: 0.0,
+            });
+            sink(i, &s);
+        });
     }
 
     /// State history `[z_s, z_s', z_u, z_u']` (m, m/s; from static equilibrium on a level road)
     /// starting from `y0`, over `road`: free vibration and checks of the integrator.
-    pub fn trajectory(&self, y0: [f64; 4], road: &RoadInput) -> Vec<[f64; 4]> {
+    pub fn trajectory(&self, y0: [f64; 4], road: &RoadInput, integrator: Integrator) -> Vec<[f64; 4]> {
         let sys = QuarterBatch { cars: [self], consts: [self.consts()], road };
         let mut y = [y0];
         let mut out = Vec::with_capacity(road.steps + 1);
-        out.push(y0);
-        for i in 0..road.steps {
-            let (k1, _) = sys.derivative(2 * i, &y);
-            rk4_step(&mut y, &k1, 2 * i, road.dt_s, &sys);
-            out.push(y[0]);
-        }
+        integrate(&sys, &mut y, road.steps, road.dt_s, integrator, |_, y, _, _| out.push(y[0]));
+        out.push(y[0]);
         out
     }
 }
@@ -394,16 +510,39 @@ impl HalfCar {
         ([vs, ws, vu, wu, a_s, al_s, a_u, al_u], t_l, t_r)
     }
 
-    /// Runs the model over both tracks of `road`, starting at rest in static equilibrium on the
-    /// road at t = 0 (body and axle rolled to the road's cross slope there).
-    pub fn simulate(&self, road: &RoadInput) -> RideResponse {
-        let [r] = HalfCar::simulate_batch([self], road);
+    /// Runs the model over both tracks of `road` with `integrator`, starting at rest in static
+    /// equilibrium on the road at t = 0 (body and axle rolled to the road's cross slope there).
+    pub fn simulate(&self, road: &RoadInput, integrator: Integrator) -> RideResponse {
+        let [r] = HalfCar::simulate_batch([self], road, integrator);
         r
     }
 
     /// Runs `B` half cars over the same road in lockstep; each result equals its single
     /// [`HalfCar::simulate`] run bit for bit.
-    pub fn simulate_batch<const B: usize>(cars: [&HalfCar; B], road: &RoadInput) -> [RideResponse; B] {
+    pub fn simulate_batch<const B: usize>(
+        cars: [&HalfCar; B],
+        road: &RoadInput,
+        integrator: Integrator,
+    ) -> [RideResponse; B] {
+        let mut out: [RideResponse; B] =
+            std::array::from_fn(|_| RideResponse::with_capacity::<2>(road.dt_s, road.steps));
+        HalfCar::run_batch(cars, road, integrator, |_, s| {
+            for b in 0..B {
+                out[b].push(&s[b]);
+            }
+        });
+        out
+    }
+
+    /// Runs `B` half cars over the same road in lockstep, handing `sink` the samples of every
+    /// step (step index, then one sample per car) instead of storing them.
+    #[inline]
+    pub fn run_batch<const B: usize>(
+        cars: [&HalfCar; B],
+        road: &RoadInput,
+        integrator: Integrator,
+        mut sink: impl FnMut(usize, &[RideSample<2>; B]),
+    ) {
         let c: [Consts; B] = std::array::from_fn(|b| {
             let h = cars[b];
             Consts::new(
@@ -414,36 +553,25 @@ impl HalfCar {
                 h.unsprung_roll_kg_m2,
             )
         });
-        let (zl0, zr0) = (road.z_left_m[0], road.z_right_m[0]);
+        let (zl0, zr0) = (road.samples[0].z_left_m, road.samples[0].z_right_m);
         let z0 = 0.5 * (zl0 + zr0);
         let mut y: [[f64; 8]; B] = std::array::from_fn(|b| {
             let p0 = (zl0 - zr0) / cars[b].track_m;
             [z0, p0, z0, p0, 0.0, 0.0, 0.0, 0.0]
         });
-        let n = road.steps;
-        let mut out: [RideResponse; B] = std::array::from_fn(|_| RideResponse {
-            dt_s: road.dt_s,
-            body_accel_m_s2: Vec::with_capacity(n),
-            tyre_force_n: vec![Vec::with_capacity(n), Vec::with_capacity(n)],
-            travel_m: vec![Vec::with_capacity(n), Vec::with_capacity(n)],
-            roll_rad: Vec::with_capacity(n),
-        });
         let sys = HalfBatch { cars, consts: c, road };
-        for i in 0..n {
-            let j = 2 * i;
-            let (dy, ft) = sys.derivative(j, &y);
-            for b in 0..B {
+        integrate(&sys, &mut y, road.steps, road.dt_s, integrator, |i, y, dy, ft| {
+            let s = std::array::from_fn(|b| {
                 let hs = 0.5 * cars[b].spring_track_m;
-                let yb = &y[b];
-                out[b].body_accel_m_s2.push(dy[b][4]);
-                out[b].tyre_force_n[0].push(ft[b][0]);
-                out[b].tyre_force_n[1].push(ft[b][1]);
-                out[b].travel_m[0].push((yb[2] + yb[3] * hs) - (yb[0] + yb[1] * hs));
-                out[b].travel_m[1].push((yb[2] - yb[3] * hs) - (yb[0] - yb[1] * hs));
-                out[b].roll_rad.push(yb[1]);
-            }
-            rk4_step(&mut y, &dy, j, road.dt_s, &sys);
-        }
-        out
+                let [zs, ps, zu, pu, ..] = y[b];
+                RideSample {
+                    body_accel_m_s2: dy[b][4],
+                    tyre_force_n: ft[b],
+                    travel_m: [(zu + pu * hs) - (zs + ps * hs), (zu - pu * hs) - (zs - ps * hs)],
+                    roll_rad: ps,
+                }
+            });
+            sink(i, &s);
+        });
     }
 }

@@ -5,7 +5,7 @@
 use crate::characteristic::Scales;
 use crate::comfort::{FrequencyWeighter, Weighting};
 use crate::error::{Error, Result};
-use crate::lumped::{HalfCar, QuarterCar, RideResponse, RoadInput};
+use crate::lumped::{HalfCar, Integrator, QuarterCar, RideResponse, RideSample, RoadInput};
 use crate::road::{Profile, RoadSpec, Spectrum};
 use crate::vehicle::{AxlePosition, GRAVITY_M_S2, Vehicle};
 use rayon::prelude::*;
@@ -67,6 +67,9 @@ pub struct Problem {
     pub speed_m_s: f64,
     /// Integration step (s).
     pub dt_s: f64,
+    /// Time integrator (default Adams-Bashforth 4; `runge_kutta_4` as the cross-check).
+    #[serde(default)]
+    pub integrator: Integrator,
     /// Simulated time including the transient (s).
     pub duration_s: f64,
     /// Initial transient dropped from every index (s).
@@ -86,7 +89,7 @@ pub struct Problem {
 
 impl Problem {
     /// ridelab's defaults for `model`: Robson road C = 250e-8, w = 2.5 (the seed's optimisation
-    /// road), 20 m/s, RK4 at 1 kHz for 10 s with the first 1 s dropped, unit weights on indices
+    /// road), 20 m/s, fourth-order Adams-Bashforth at 1 kHz for 10 s with the first 1 s dropped, unit weights on indices
     /// normalised by the base design, spring scale in [0.5, 2] and damper scale in [0.3, 3].
     pub fn default_for(model: Model) -> Problem {
         Problem {
@@ -103,6 +106,7 @@ impl Problem {
             },
             speed_m_s: 20.0,
             dt_s: 1e-3,
+            integrator: Integrator::AdamsBashforth4,
             duration_s: 10.0,
             transient_s: 1.0,
             weights: [1.0, 1.0, 1.0],
@@ -170,10 +174,9 @@ pub struct Evaluation {
     pub constraint_violation: f64,
 }
 
-/// Per-thread scratch space: the frequency weighter and a buffer.
+/// Per-thread scratch space: the frequency weighter.
 pub struct Workspace {
     weighter: FrequencyWeighter,
-    weighted: Vec<f64>,
 }
 
 /// The objective of a [`Problem`] on one vehicle, with the road sampled once.
@@ -226,31 +229,18 @@ impl Objective {
     /// Fresh scratch space for one thread.
     pub fn workspace(&self) -> Workspace {
         let n = self.road.steps - self.skip;
-        Workspace {
-            weighter: FrequencyWeighter::new(Weighting::Wk, n, 1.0 / self.problem.dt_s),
-            weighted: vec![0.0; n],
-        }
+        Workspace { weighter: FrequencyWeighter::new(Weighting::Wk, n, 1.0 / self.problem.dt_s) }
     }
 
-    /// Runs the lumped model for `scales`.
+    /// Runs the lumped model for `scales`, keeping every output history.
     pub fn response(&self, scales: Scales) -> RideResponse {
-        let [r] = self.responses([scales]);
-        r
-    }
-
-    /// Runs the lumped model for `B` designs in lockstep (cheaper than `B` single runs).
-    pub fn responses<const B: usize>(&self, scales: [Scales; B]) -> [RideResponse; B] {
-        let axle = self.problem.axle;
+        let (axle, integrator) = (self.problem.axle, self.problem.integrator);
         match self.problem.model {
             Model::Quarter => {
-                let base = QuarterCar::from_vehicle(&self.vehicle, axle);
-                let cars: [QuarterCar; B] = std::array::from_fn(|b| base.with_scales(scales[b]));
-                QuarterCar::simulate_batch(std::array::from_fn(|b| &cars[b]), &self.road)
+                QuarterCar::from_vehicle(&self.vehicle, axle).with_scales(scales).simulate(&self.road, integrator)
             }
             Model::Half => {
-                let base = HalfCar::from_vehicle(&self.vehicle, axle);
-                let cars: [HalfCar; B] = std::array::from_fn(|b| base.with_scales(scales[b]));
-                HalfCar::simulate_batch(std::array::from_fn(|b| &cars[b]), &self.road)
+                HalfCar::from_vehicle(&self.vehicle, axle).with_scales(scales).simulate(&self.road, integrator)
             }
         }
     }
@@ -258,23 +248,42 @@ impl Objective {
     /// The indices of `scales` (seed section 4: time-domain run, transient dropped, Wk weighting
     /// in the frequency domain).
     pub fn indices(&self, scales: Scales, ws: &mut Workspace) -> Indices {
-        self.indices_of(&self.response(scales), ws)
+        let [i] = self.indices_batch([scales], ws);
+        i
     }
 
-    /// The indices of a response.
-    fn indices_of(&self, r: &RideResponse, ws: &mut Workspace) -> Indices {
-        let k = self.skip;
-        ws.weighter.apply(&r.body_accel_m_s2[k..], &mut ws.weighted);
-        let range = |x: &[f64]| {
-            let (lo, hi) = x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-            hi - lo
-        };
-        let ranges: Vec<f64> = r.tyre_force_n.iter().map(|f| range(&f[k..])).collect();
-        let roll_rms = if r.roll_rad.is_empty() { 0.0 } else { crate::comfort::rms(&r.roll_rad[k..]) };
-        Indices {
-            body_accel_wrms_m_s2: crate::comfort::rms(&ws.weighted),
-            tyre_force_range_n: ranges.iter().sum::<f64>() / ranges.len() as f64,
-            roll_rms_rad: roll_rms,
+    /// The indices of `B` designs run in lockstep. The run streams into [`IndexAccumulator`]s,
+    /// so nothing but the body acceleration (needed whole for the weighting) is stored.
+    fn indices_batch<const B: usize>(&self, scales: [Scales; B], ws: &mut Workspace) -> [Indices; B] {
+        let (axle, integrator, skip) = (self.problem.axle, self.problem.integrator, self.skip);
+        let n = self.road.steps - skip;
+        match self.problem.model {
+            Model::Quarter => {
+                let base = QuarterCar::from_vehicle(&self.vehicle, axle);
+                let cars: [QuarterCar; B] = std::array::from_fn(|b| base.with_scales(scales[b]));
+                let mut acc: [IndexAccumulator<1>; B] = std::array::from_fn(|_| IndexAccumulator::new(n));
+                QuarterCar::run_batch::<B>(std::array::from_fn(|b| &cars[b]), &self.road, integrator, |i, s| {
+                    if i >= skip {
+                        for b in 0..B {
+                            acc[b].add(&s[b]);
+                        }
+                    }
+                });
+                acc.map(|a| a.indices(ws))
+            }
+            Model::Half => {
+                let base = HalfCar::from_vehicle(&self.vehicle, axle);
+                let cars: [HalfCar; B] = std::array::from_fn(|b| base.with_scales(scales[b]));
+                let mut acc: [IndexAccumulator<2>; B] = std::array::from_fn(|_| IndexAccumulator::new(n));
+                HalfCar::run_batch::<B>(std::array::from_fn(|b| &cars[b]), &self.road, integrator, |i, s| {
+                    if i >= skip {
+                        for b in 0..B {
+                            acc[b].add(&s[b]);
+                        }
+                    }
+                });
+                acc.map(|a| a.indices(ws))
+            }
         }
     }
 
@@ -317,25 +326,22 @@ impl Objective {
         self.evaluate_many(&[scales], ws)[0]
     }
 
-    /// Evaluates designs in lockstep batches of four; results equal single evaluations bit for bit.
+    /// Evaluates designs in lockstep batches of up to [`BATCH`]; results equal single
+    /// evaluations bit for bit.
     pub fn evaluate_many(&self, designs: &[Scales], ws: &mut Workspace) -> Vec<Evaluation> {
         let mut out = Vec::with_capacity(designs.len());
-        let mut finish = |scales: Scales, r: &RideResponse, out: &mut Vec<Evaluation>| {
-            let indices = self.indices_of(r, ws);
-            let violation = self.constraints(scales).into_iter().fold(0.0f64, f64::max);
-            out.push(Evaluation {
-                scales,
-                indices,
-                objective: self.combine(&indices),
-                constraint_violation: violation,
-            });
-        };
         for chunk in designs.chunks(BATCH) {
             macro_rules! run {
                 ($b:literal) => {{
                     let batch: [Scales; $b] = std::array::from_fn(|b| chunk[b]);
-                    for (s, r) in batch.iter().zip(self.responses(batch).iter()) {
-                        finish(*s, r, &mut out);
+                    for (&scales, indices) in batch.iter().zip(self.indices_batch(batch, ws)) {
+                        let violation = self.constraints(scales).into_iter().fold(0.0f64, f64::max);
+                        out.push(Evaluation {
+                            scales,
+                            indices,
+                            objective: self.combine(&indices),
+                            constraint_violation: violation,
+                        });
                     }
                 }};
             }
@@ -348,6 +354,56 @@ impl Objective {
             }
         }
         out
+    }
+}
+
+/// The indices of one design accumulated step by step after the transient: the body
+/// acceleration record (weighted at the end), tyre-load extremes per wheel (eq 21) and the sum
+/// of squared roll angles (eq 22).
+struct IndexAccumulator<const W: usize> {
+    body_accel_m_s2: Vec<f64>,
+    tyre_min_n: [f64; W],
+    tyre_max_n: [f64; W],
+    roll_sq_sum: f64,
+}
+
+impl<const W: usize> IndexAccumulator<W> {
+    fn new(n: usize) -> Self {
+        IndexAccumulator {
+            body_accel_m_s2: Vec::with_capacity(n),
+            tyre_min_n: [f64::INFINITY; W],
+            tyre_max_n: [f64::NEG_INFINITY; W],
+            roll_sq_sum: 0.0,
+        }
+    }
+
+    #[inline(always)]
+    fn add(&mut self, s: &RideSample<W>) {
+        self.body_accel_m_s2.push(s.body_accel_m_s2);
+        for w in 0..W {
+            // Plain comparisons (not f64::min/max, whose NaN rules cost a dozen instructions in
+            // this hot loop); a NaN load shows up in the weighted RMS instead.
+            let f = s.tyre_force_n[w];
+            if f < self.tyre_min_n[w] {
+                self.tyre_min_n[w] = f;
+            }
+            if f > self.tyre_max_n[w] {
+                self.tyre_max_n[w] = f;
+            }
+        }
+        if W > 1 {
+            self.roll_sq_sum += s.roll_rad * s.roll_rad;
+        }
+    }
+
+    fn indices(self, ws: &mut Workspace) -> Indices {
+        let n = self.body_accel_m_s2.len();
+        let range_sum: f64 = (0..W).map(|w| self.tyre_max_n[w] - self.tyre_min_n[w]).sum();
+        Indices {
+            body_accel_wrms_m_s2: ws.weighter.weighted_rms(&self.body_accel_m_s2),
+            tyre_force_range_n: range_sum / W as f64,
+            roll_rms_rad: if W > 1 && n > 0 { (self.roll_sq_sum / n as f64).sqrt() } else { 0.0 },
+        }
     }
 }
 

@@ -525,3 +525,20 @@ fn frequency_weighter_timing() {
         .fold(f64::INFINITY, f64::min);
     eprintln!("FrequencyWeighter::apply, 10 000 samples: {us:.1} us");
 }
+
+#[test]
+fn parseval_weighted_rms_equals_rms_of_the_weighted_record() {
+    // Parseval's theorem: the RMS taken from the spectrum equals the RMS of the weighted time
+    // record, for the even (packed) and odd FFT plans.
+    for (n, seed) in [(9000, 3), (4096, 5), (1001, 7)] {
+        let x = lcg_signal(n, seed);
+        for wt in [Weighting::Wk, Weighting::Wd] {
+            let mut fw = FrequencyWeighter::new(wt, n, 1000.0);
+            let mut y = vec![0.0; n];
+            fw.apply(&x, &mut y);
+            let direct = rms(&y);
+            let parseval = fw.weighted_rms(&x);
+            assert!(rel_err(parseval, direct) < 1e-12, "n {n} {wt:?}: {parseval} vs {direct}");
+        }
+    }
+}

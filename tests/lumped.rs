@@ -3,10 +3,13 @@
 
 use ridelab::characteristic::Strut;
 use ridelab::characteristic::{DamperSpec, SpringSpec, StrutSpec};
-use ridelab::lumped::{HalfCar, QuarterCar, RoadInput, VerticalTyre};
+use ridelab::lumped::{HalfCar, Integrator, QuarterCar, RoadInput, RoadSample, VerticalTyre};
 use ridelab::vehicle::{AxlePosition, GRAVITY_M_S2, Vehicle};
 use std::f64::consts::PI;
 use std::path::Path;
+
+/// Both integrators: every check below must hold for each.
+const INTEGRATORS: [Integrator; 2] = [Integrator::RungeKutta4, Integrator::AdamsBashforth4];
 
 fn van() -> Vehicle {
     Vehicle::load(Path::new("vehicles/van.toml")).expect("the shipped van loads")
@@ -53,31 +56,34 @@ fn analytic_body_accel_gain(f_hz: f64) -> f64 {
 fn linear_quarter_car_matches_analytic_transfer_function_within_1_percent() {
     let qc = linear_quarter_car();
     let amplitude = 0.002;
-    for f_hz in [0.5, 0.8, 1.0, 1.5, 2.0, 3.0, 5.0, 8.0, 10.0, 12.0, 15.0, 20.0, 25.0] {
-        let w = 2.0 * PI * f_hz;
-        // Settle for 8 s, then measure over a whole number of periods.
-        let periods = (4.0 * f_hz).ceil();
-        let measure_s = periods / f_hz;
-        let duration = 8.0 + measure_s;
-        let road = RoadInput::from_fn(1e-3, duration, |t| (amplitude * (w * t).sin(), amplitude * w * (w * t).cos()));
-        let r = qc.simulate(&road);
-        let start = r.body_accel_m_s2.len() - (measure_s / 1e-3).round() as usize;
-        // Fourier coefficient at f of the steady-state part (rectangle rule over whole periods).
-        let (mut s, mut c) = (0.0, 0.0);
-        for (i, a) in r.body_accel_m_s2[start..].iter().enumerate() {
-            let t = (start + i) as f64 * 1e-3;
-            s += a * (w * t).sin();
-            c += a * (w * t).cos();
+    for integrator in INTEGRATORS {
+        for f_hz in [0.5, 0.8, 1.0, 1.5, 2.0, 3.0, 5.0, 8.0, 10.0, 12.0, 15.0, 20.0, 25.0] {
+            let w = 2.0 * PI * f_hz;
+            // Settle for 8 s, then measure over a whole number of periods.
+            let periods = (4.0 * f_hz).ceil();
+            let measure_s = periods / f_hz;
+            let duration = 8.0 + measure_s;
+            let road =
+                RoadInput::from_fn(1e-3, duration, |t| (amplitude * (w * t).sin(), amplitude * w * (w * t).cos()));
+            let r = qc.simulate(&road, integrator);
+            let start = r.body_accel_m_s2.len() - (measure_s / 1e-3).round() as usize;
+            // Fourier coefficient at f of the steady-state part (rectangle rule over whole periods).
+            let (mut s, mut c) = (0.0, 0.0);
+            for (i, a) in r.body_accel_m_s2[start..].iter().enumerate() {
+                let t = (start + i) as f64 * 1e-3;
+                s += a * (w * t).sin();
+                c += a * (w * t).cos();
+            }
+            let n = (r.body_accel_m_s2.len() - start) as f64;
+            let gain = 2.0 * (s * s + c * c).sqrt() / n / amplitude;
+            let expected = analytic_body_accel_gain(f_hz);
+            let err = (gain / expected - 1.0).abs();
+            assert!(
+                err < 0.01,
+                "{integrator:?}, {f_hz} Hz: simulated {gain:.4} vs analytic {expected:.4} (1/s^2), error {:.3} %",
+                err * 100.0
+            );
         }
-        let n = (r.body_accel_m_s2.len() - start) as f64;
-        let gain = 2.0 * (s * s + c * c).sqrt() / n / amplitude;
-        let expected = analytic_body_accel_gain(f_hz);
-        let err = (gain / expected - 1.0).abs();
-        assert!(
-            err < 0.01,
-            "{f_hz} Hz: simulated {gain:.4} vs analytic {expected:.4} (1/s^2), error {:.3} %",
-            err * 100.0
-        );
     }
 }
 
@@ -87,21 +93,23 @@ fn rest_state_stays_at_rest_on_a_level_road() {
     // the shipped van, nonlinear leaf spring and stops included).
     let v = van();
     let road = RoadInput::from_fn(1e-3, 5.0, |_| (0.0, 0.0));
-    let qc = QuarterCar::from_vehicle(&v, AxlePosition::Front).simulate(&road);
-    let hc = HalfCar::from_vehicle(&v, AxlePosition::Rear).simulate(&road);
-    for r in [&qc, &hc] {
-        let max_acc = r.body_accel_m_s2.iter().fold(0.0f64, |m, a| m.max(a.abs()));
-        assert!(max_acc < 1e-9, "body acceleration at rest {max_acc}");
-        for travel in &r.travel_m {
-            assert!(travel.iter().all(|x| x.abs() < 1e-12));
+    for integrator in INTEGRATORS {
+        let qc = QuarterCar::from_vehicle(&v, AxlePosition::Front).simulate(&road, integrator);
+        let hc = HalfCar::from_vehicle(&v, AxlePosition::Rear).simulate(&road, integrator);
+        for r in [&qc, &hc] {
+            let max_acc = r.body_accel_m_s2.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+            assert!(max_acc < 1e-9, "body acceleration at rest {max_acc}");
+            for travel in &r.travel_m {
+                assert!(travel.iter().all(|x| x.abs() < 1e-12));
+            }
         }
+        // Tyre loads carry the corner weight exactly (statics).
+        let a = v.axle(AxlePosition::Rear);
+        let w = 0.5 * (a.sprung_mass_kg + a.unsprung_mass_kg) * GRAVITY_M_S2;
+        assert!((hc.tyre_force_n[0][100] - w).abs() < 1e-6 * w);
+        assert!((hc.tyre_force_n[1][100] - w).abs() < 1e-6 * w);
+        assert!(hc.roll_rad.iter().all(|p| p.abs() < 1e-12));
     }
-    // Tyre loads carry the corner weight exactly (statics).
-    let a = v.axle(AxlePosition::Rear);
-    let w = 0.5 * (a.sprung_mass_kg + a.unsprung_mass_kg) * GRAVITY_M_S2;
-    assert!((hc.tyre_force_n[0][100] - w).abs() < 1e-6 * w);
-    assert!((hc.tyre_force_n[1][100] - w).abs() < 1e-6 * w);
-    assert!(hc.roll_rad.iter().all(|p| p.abs() < 1e-12));
 }
 
 #[test]
@@ -111,18 +119,25 @@ fn damped_free_decay_loses_energy_monotonically() {
     // dE/dt = -c_s (v_s - v_u)^2 - c_t v_u^2 <= 0.
     let qc = linear_quarter_car();
     let road = RoadInput::from_fn(1e-3, 5.0, |_| (0.0, 0.0));
-    let traj = qc.trajectory([0.05, 0.0, 0.0, 0.0], &road);
-    let energy = |y: &[f64; 4]| {
-        0.5 * 300.0 * y[1] * y[1]
-            + 0.5 * 40.0 * y[3] * y[3]
-            + 0.5 * 20_000.0 * (y[0] - y[2]).powi(2)
-            + 0.5 * 200_000.0 * y[2] * y[2]
-    };
-    let e: Vec<f64> = traj.iter().map(energy).collect();
-    for i in 1..e.len() {
-        assert!(e[i] <= e[i - 1] * (1.0 + 1e-12), "energy rose at step {i}: {} -> {}", e[i - 1], e[i]);
+    for integrator in INTEGRATORS {
+        let traj = qc.trajectory([0.05, 0.0, 0.0, 0.0], &road, integrator);
+        let energy = |y: &[f64; 4]| {
+            0.5 * 300.0 * y[1] * y[1]
+                + 0.5 * 40.0 * y[3] * y[3]
+                + 0.5 * 20_000.0 * (y[0] - y[2]).powi(2)
+                + 0.5 * 200_000.0 * y[2] * y[2]
+        };
+        let e: Vec<f64> = traj.iter().map(energy).collect();
+        for i in 1..e.len() {
+            assert!(
+                e[i] <= e[i - 1] * (1.0 + 1e-12),
+                "{integrator:?}: energy rose at step {i}: {} -> {}",
+                e[i - 1],
+                e[i]
+            );
+        }
+        assert!(e[e.len() - 1] < 1e-3 * e[0], "energy decays: {} of {}", e[e.len() - 1], e[0]);
     }
-    assert!(e[e.len() - 1] < 1e-3 * e[0], "energy decays: {} of {}", e[e.len() - 1], e[0]);
 }
 
 #[test]
@@ -143,17 +158,30 @@ fn undamped_linear_quarter_car_conserves_energy() {
     .unwrap();
     qc.tyre.damping_n_s_per_m = 0.0;
     let road = RoadInput::from_fn(1e-3, 5.0, |_| (0.0, 0.0));
-    let traj = qc.trajectory([0.02, 0.0, 0.0, 0.0], &road);
-    let energy = |y: &[f64; 4]| {
-        0.5 * 300.0 * y[1] * y[1]
-            + 0.5 * 40.0 * y[3] * y[3]
-            + 0.5 * 20_000.0 * (y[0] - y[2]).powi(2)
-            + 0.5 * 200_000.0 * y[2] * y[2]
-    };
-    let e0 = energy(&traj[0]);
-    let worst = traj.iter().map(|y| (energy(y) / e0 - 1.0).abs()).fold(0.0, f64::max);
-    // RK4 loses (w h)^6 / 144 of the energy per step: ~1e-6 over 5 s for the 12 Hz wheel hop.
-    assert!(worst < 3e-6, "relative energy drift {worst:e}");
+    for integrator in INTEGRATORS {
+        let traj = qc.trajectory([0.02, 0.0, 0.0, 0.0], &road, integrator);
+        let energy = |y: &[f64; 4]| {
+            0.5 * 300.0 * y[1] * y[1]
+                + 0.5 * 40.0 * y[3] * y[3]
+                + 0.5 * 20_000.0 * (y[0] - y[2]).powi(2)
+                + 0.5 * 200_000.0 * y[2] * y[2]
+        };
+        let e0 = energy(&traj[0]);
+        let worst = traj.iter().map(|y| (energy(y) / e0 - 1.0).abs()).fold(0.0, f64::max);
+        match integrator {
+            // RK4 loses (w h)^6 / 144 of the amplitude per step: ~1e-6 of the energy over 5 s for
+            // the 12 Hz wheel hop.
+            Integrator::RungeKutta4 => assert!(worst < 3e-6, "RK4: relative energy drift {worst:e}"),
+            // Adams-Bashforth 4 is also sixth order in amplitude on an undamped mode, with a
+            // larger constant. Its numerical dissipation as an equivalent damping ratio,
+            // zeta = drift / (2 w t) with the 12.4 Hz hop over 5 s, must stay far below any real
+            // suspension's (the van's hop damping ratio is about 0.3).
+            Integrator::AdamsBashforth4 => {
+                let zeta = worst / (2.0 * 2.0 * PI * 12.4 * 5.0);
+                assert!(zeta < 1e-6, "AB4: relative energy drift {worst:e}, equivalent damping ratio {zeta:e}");
+            }
+        }
+    }
 }
 
 #[test]
@@ -163,11 +191,13 @@ fn half_car_on_identical_tracks_does_not_roll() {
     let road = RoadInput::from_fn(1e-3, 3.0, |t| {
         (0.01 * (2.0 * PI * 1.5 * t).sin(), 0.01 * 2.0 * PI * 1.5 * (2.0 * PI * 1.5 * t).cos())
     });
-    let r = HalfCar::from_vehicle(&v, AxlePosition::Rear).simulate(&road);
-    assert!(r.roll_rad.iter().all(|p| p.abs() < 1e-12));
-    assert!(r.body_accel_m_s2.iter().any(|a| a.abs() > 0.1));
-    for i in 0..r.tyre_force_n[0].len() {
-        assert!((r.tyre_force_n[0][i] - r.tyre_force_n[1][i]).abs() < 1e-6);
+    for integrator in INTEGRATORS {
+        let r = HalfCar::from_vehicle(&v, AxlePosition::Rear).simulate(&road, integrator);
+        assert!(r.roll_rad.iter().all(|p| p.abs() < 1e-12));
+        assert!(r.body_accel_m_s2.iter().any(|a| a.abs() > 0.1));
+        for i in 0..r.tyre_force_n[0].len() {
+            assert!((r.tyre_force_n[0][i] - r.tyre_force_n[1][i]).abs() < 1e-6);
+        }
     }
 }
 
@@ -194,21 +224,20 @@ fn half_car_roll_mode_matches_its_linear_frequency() {
     undamped.tyre.damping_n_s_per_m = 0.0;
     // Excite by a short antisymmetric road pulse.
     let mut road = RoadInput::from_fn(1e-3, 10.0, |_| (0.0, 0.0));
-    for j in 0..road.z_left_m.len() {
+    for (j, sample) in road.samples.iter_mut().enumerate() {
         let t = j as f64 * 0.5e-3;
         let (z, zd) =
             if t < 0.1 { (0.002 * (PI * t / 0.1).sin(), 0.002 * PI / 0.1 * (PI * t / 0.1).cos()) } else { (0.0, 0.0) };
-        road.z_left_m[j] = z;
-        road.zdot_left_m_s[j] = zd;
-        road.z_right_m[j] = -z;
-        road.zdot_right_m_s[j] = -zd;
+        *sample = RoadSample { z_left_m: z, zdot_left_m_s: zd, z_right_m: -z, zdot_right_m_s: -zd };
     }
-    let r = undamped.simulate(&road);
-    let roll = &r.roll_rad[1000..];
-    let crossings: Vec<usize> = (1..roll.len()).filter(|&i| roll[i - 1] < 0.0 && roll[i] >= 0.0).collect();
-    let f_measured = (crossings.len() - 1) as f64 / ((crossings[crossings.len() - 1] - crossings[0]) as f64 * 1e-3);
-    assert!(
-        (f_measured / f_expected - 1.0).abs() < 0.03,
-        "roll frequency {f_measured:.3} Hz vs linear {f_expected:.3} Hz"
-    );
+    for integrator in INTEGRATORS {
+        let r = undamped.simulate(&road, integrator);
+        let roll = &r.roll_rad[1000..];
+        let crossings: Vec<usize> = (1..roll.len()).filter(|&i| roll[i - 1] < 0.0 && roll[i] >= 0.0).collect();
+        let f_measured = (crossings.len() - 1) as f64 / ((crossings[crossings.len() - 1] - crossings[0]) as f64 * 1e-3);
+        assert!(
+            (f_measured / f_expected - 1.0).abs() < 0.03,
+            "{integrator:?}: roll frequency {f_measured:.3} Hz vs linear {f_expected:.3} Hz"
+        );
+    }
 }

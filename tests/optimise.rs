@@ -2,6 +2,7 @@
 //! grid cell and lies within one cell of it, for the quarter and the half car.
 
 use ridelab::characteristic::Scales;
+use ridelab::lumped::Integrator;
 use ridelab::optimise::{Model, Objective, Problem, grid, optimise};
 use ridelab::vehicle::Vehicle;
 use std::path::Path;
@@ -96,6 +97,37 @@ fn lockstep_batch_equals_single_runs_bit_for_bit() {
         let many = obj.evaluate_many(&designs, &mut ws);
         for (d, e) in designs.iter().zip(&many) {
             assert_eq!(*e, obj.evaluate(*d, &mut ws), "{model:?} {d:?}");
+        }
+    }
+}
+
+#[test]
+fn adams_bashforth_and_runge_kutta_give_the_same_indices() {
+    // Two fourth-order integrators at the same 1 kHz step: the optimisation's indices agree to
+    // 0.2 % at the base design and the corners of the design space (stops and soft damping
+    // included), for both models.
+    let vehicle = Vehicle::load(Path::new("vehicles/van.toml")).unwrap();
+    for model in [Model::Quarter, Model::Half] {
+        let objective = |integrator| {
+            let mut p = Problem::default_for(model);
+            p.integrator = integrator;
+            Objective::new(&vehicle, p).unwrap()
+        };
+        let ab = objective(Integrator::AdamsBashforth4);
+        let rk = objective(Integrator::RungeKutta4);
+        let (mut wa, mut wr) = (ab.workspace(), rk.workspace());
+        for (spring, damper) in [(1.0, 1.0), (0.5, 0.3), (2.0, 3.0), (0.5, 3.0), (2.0, 0.3)] {
+            let s = Scales { spring, damper };
+            let (a, r) = (ab.evaluate(s, &mut wa).indices, rk.evaluate(s, &mut wr).indices);
+            let pairs = [
+                (a.body_accel_wrms_m_s2, r.body_accel_wrms_m_s2),
+                (a.tyre_force_range_n, r.tyre_force_range_n),
+                (a.roll_rms_rad, r.roll_rms_rad),
+            ];
+            for (k, (x, y)) in pairs.into_iter().enumerate() {
+                let err = if y == 0.0 { x.abs() } else { (x / y - 1.0).abs() };
+                assert!(err < 2e-3, "{model:?} at ({spring}, {damper}): index {k} AB4 {x} vs RK4 {y}");
+            }
         }
     }
 }
