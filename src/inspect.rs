@@ -40,8 +40,120 @@ pub struct Inspection {
     pub measured: MeasuredFrequencies,
     /// The linear single-track model.
     pub single_track: SingleTrack,
-    /// Understeer gradient (deg/g).
+    /// Understeer gradient of the linear single-track model (deg/g).
     pub understeer_gradient_deg_per_g: f64,
+    /// Steady-state cornering measured on the rapier model (ISO 4138 constant steering-wheel
+    /// angle method).
+    pub steady_state: SteadyStateHandling,
+}
+
+/// One steady turn of the rapier model: means over its settled second half.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SteadyTurn {
+    /// Speed (m/s).
+    pub speed_m_s: f64,
+    /// Lateral acceleration `V r` (m/s^2), horizontal.
+    pub lateral_accel_m_s2: f64,
+    /// Yaw rate (rad/s).
+    pub yaw_rate_rad_s: f64,
+    /// Roll angle (rad).
+    pub roll_rad: f64,
+    /// Mean road-wheel steer angle, handwheel / steering ratio (rad).
+    pub steer_rad: f64,
+}
+
+/// Understeer and roll gradients from steady turns (ISO 4138): least-squares slopes of
+/// `delta - L / R` (with `1 / R = r / V`, the path curvature actually driven) and of the roll angle
+/// against lateral acceleration.
+#[derive(Debug, Clone, Serialize)]
+pub struct SteadyStateHandling {
+    /// How the turns were run.
+    pub method: String,
+    /// The turns.
+    pub turns: Vec<SteadyTurn>,
+    /// Understeer gradient (deg of road-wheel steer per g).
+    pub understeer_gradient_deg_per_g: f64,
+    /// Roll gradient (deg per g).
+    pub roll_gradient_deg_per_g: f64,
+}
+
+/// Least-squares slope of `y` on `x`.
+pub fn slope(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
+}
+
+impl SteadyStateHandling {
+    /// The gradients of `turns` (at least two, at different lateral accelerations).
+    pub fn from_turns(method: String, wheelbase_m: f64, turns: Vec<SteadyTurn>) -> SteadyStateHandling {
+        let ay: Vec<f64> = turns.iter().map(|t| t.lateral_accel_m_s2 / GRAVITY_M_S2).collect();
+        let excess: Vec<f64> =
+            turns.iter().map(|t| (t.steer_rad - wheelbase_m * t.yaw_rate_rad_s / t.speed_m_s).to_degrees()).collect();
+        let roll: Vec<f64> = turns.iter().map(|t| t.roll_rad.to_degrees()).collect();
+        SteadyStateHandling {
+            method,
+            understeer_gradient_deg_per_g: slope(&ay, &excess),
+            roll_gradient_deg_per_g: slope(&ay, &roll),
+            turns,
+        }
+    }
+}
+
+/// A steady left turn of the rapier model at `speed_m_s` with the handwheel held at
+/// `handwheel_rad`, on a flat 600 m square, for `seconds` (means over the second half).
+pub fn steady_turn(v: &Vehicle, speed_m_s: f64, handwheel_rad: f64, seconds: f64) -> Result<SteadyTurn> {
+    // A left-hand circle of radius up to ~150 m from (300, -140) stays on the square.
+    let start = StartPose { x_m: 300.0, y_m: -140.0, yaw_rad: 0.0, speed_m_s };
+    let mut sim = Simulation::new(v, RoadSurface::flat(600.0, 600.0), start, SimOptions::default())?;
+    let mut speed_ctl = crate::driver::SpeedController::new(0.5, 0.2);
+    let dt = SimOptions::default().dt_s;
+    let n = (seconds / dt) as usize;
+    let (mut sum, mut count) = ([0.0; 4], 0.0);
+    for i in 0..n {
+        let (drive, brake) = speed_ctl.update(speed_m_s, sim.state().velocity_body_m_s[0], dt);
+        sim.step(&Inputs { handwheel_rad, drive, brake })?;
+        if i >= n / 2 {
+            let s = sim.state();
+            let speed = s.velocity_body_m_s[0].hypot(s.velocity_body_m_s[1]);
+            let r = s.angular_velocity_body_rad_s[2];
+            for (acc, x) in sum.iter_mut().zip([speed, speed * r, r, s.roll_pitch_yaw_rad[0]]) {
+                *acc += x;
+            }
+            count += 1.0;
+        }
+    }
+    let [speed, ay, r, roll] = sum.map(|x| x / count);
+    let ratio = v.full()?.steering_ratio;
+    Ok(SteadyTurn {
+        speed_m_s: speed,
+        lateral_accel_m_s2: ay,
+        yaw_rate_rad_s: r,
+        roll_rad: roll,
+        steer_rad: handwheel_rad / ratio,
+    })
+}
+
+/// ISO 4138 constant steering-wheel angle method: the handwheel held at the angle that gives
+/// 0.3 g at 15 m/s on the linear single-track model, speeds stepped so the lateral acceleration
+/// spans about 0.05 to 0.35 g (the linear range), 12 s a speed.
+pub fn constant_steer_gradients(v: &Vehicle, single_track: &SingleTrack) -> Result<SteadyStateHandling> {
+    let l = v.wheelbase_m();
+    let (v_ref, ay_ref) = (15.0, 0.3 * GRAVITY_M_S2);
+    let k = single_track.understeer_gradient_rad_s2_per_m;
+    let delta = l * ay_ref / (v_ref * v_ref) + k * ay_ref;
+    let handwheel = delta * v.full()?.steering_ratio;
+    let turns = [6.0, 8.0, 10.0, 12.0, 14.0, 16.0]
+        .iter()
+        .map(|&speed| steady_turn(v, speed, handwheel, 12.0))
+        .collect::<Result<Vec<_>>>()?;
+    let method = format!(
+        "ISO 4138 constant steering-wheel angle: handwheel {:.1} deg, 6 to 16 m/s, 12 s each",
+        handwheel.to_degrees()
+    );
+    Ok(SteadyStateHandling::from_turns(method, l, turns))
 }
 
 /// Static wheel loads FL, FR, RL, RR (N) by moments about the axles.
@@ -137,6 +249,7 @@ pub fn inspect(vehicle: &Vehicle) -> Result<Inspection> {
         rear_hop_hz: measure("axle_heave", 5, 2.0)?,
     };
     let single_track = SingleTrack::new(vehicle, |fz| tyre.cornering_stiffness_n_per_rad(fz));
+    let steady_state = constant_steer_gradients(vehicle, &single_track)?;
     Ok(Inspection {
         vehicle: vehicle.path.display().to_string(),
         wheel_loads_statics_n: static_wheel_loads_n(vehicle),
@@ -145,5 +258,6 @@ pub fn inspect(vehicle: &Vehicle) -> Result<Inspection> {
         ride,
         measured,
         single_track,
+        steady_state,
     })
 }

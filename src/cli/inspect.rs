@@ -53,5 +53,20 @@ pub fn run(a: Args) -> Result<()> {
         r.single_track.cornering_stiffness_n_per_rad[1],
         r.understeer_gradient_deg_per_g
     );
+    let ss = &r.steady_state;
+    println!("steady-state cornering on the rapier model ({}):", ss.method);
+    for t in &ss.turns {
+        println!(
+            "  {:5.2} m/s  a_y {:5.3} g  yaw rate {:6.3} rad/s  roll {:5.2} deg",
+            t.speed_m_s,
+            t.lateral_accel_m_s2 / ridelab::vehicle::GRAVITY_M_S2,
+            t.yaw_rate_rad_s,
+            t.roll_rad.to_degrees()
+        );
+    }
+    println!(
+        "  understeer gradient {:.3} deg/g, roll gradient {:.2} deg/g",
+        ss.understeer_gradient_deg_per_g, ss.roll_gradient_deg_per_g
+    );
     Ok(())
 }
