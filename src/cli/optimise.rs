@@ -4,6 +4,7 @@ use ridelab::Result;
 use ridelab::curves::CurvesFile;
 use ridelab::error::Error;
 use ridelab::optimise::{Model, Objective, Optimum, Problem, grid, optimise};
+use ridelab::recording::write_history_recording;
 use ridelab::road::{RoadClass, Spectrum};
 use ridelab::study::{axle_curves, describe, write_grid, write_optimisation};
 use ridelab::vehicle::{AxlePosition, Vehicle};
@@ -141,6 +142,9 @@ pub struct OptimiseArgs {
     /// Largest number of SLSQP iterations.
     #[arg(long, default_value_t = 100)]
     max_iterations: usize,
+    /// Skip the Rerun recording (recording.rrd).
+    #[arg(long)]
+    no_recording: bool,
     #[command(flatten)]
     problem: ProblemArgs,
 }
@@ -163,6 +167,9 @@ pub struct GridArgs {
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
+    /// Skip the Rerun recording (recording.rrd).
+    #[arg(long)]
+    no_recording: bool,
     #[command(flatten)]
     problem: ProblemArgs,
 }
@@ -250,6 +257,9 @@ pub fn run_optimise(a: OptimiseArgs) -> Result<()> {
     let objective = Objective::new(&vehicle, problem)?;
     let opt = run_slsqp(&objective, a.max_iterations, "SLSQP")?;
     write_optimisation(&a.out, &vehicle, &objective, &opt)?;
+    if !a.no_recording {
+        write_history_recording(&a.out.join("recording.rrd"), "ridelab optimise", model, Some(&opt), None)?;
+    }
     if a.json {
         super::print_json(&optimum_json(&opt));
     } else {
@@ -276,6 +286,9 @@ pub fn run_grid(a: GridArgs) -> Result<()> {
     let objective = Objective::new(&vehicle, problem)?;
     let map = run_map(&objective, a.n, "grid")?;
     write_grid(&a.out, &map, None)?;
+    if !a.no_recording {
+        write_history_recording(&a.out.join("recording.rrd"), "ridelab grid", model, None, Some(&map))?;
+    }
     if a.json {
         super::print_json(&serde_json::json!({
             "n": a.n,
@@ -302,6 +315,7 @@ pub fn run_study(a: StudyArgs) -> Result<()> {
         let map = run_map(&objective, a.n, &format!("{} grid", axle.name()))?;
         write_optimisation(&dir, &vehicle, &objective, &opt)?;
         write_grid(&dir, &map, Some(&opt))?;
+        write_history_recording(&dir.join("recording.rrd"), "ridelab study", model, Some(&opt), Some(&map))?;
         curves.set(axle, axle_curves(&vehicle, &objective, &opt));
         let step_s = (objective.problem.spring_bounds.1 - objective.problem.spring_bounds.0) / (a.n - 1) as f64;
         let step_d = (objective.problem.damper_bounds.1 - objective.problem.damper_bounds.0) / (a.n - 1) as f64;
