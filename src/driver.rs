@@ -31,9 +31,9 @@ impl SpeedController {
 }
 
 /// A reference path given as lateral position against distance along the course, `y(x)`
-/// (world axes), sampled at uniform spacing and interpolated linearly.
+/// (world axes), sampled at uniform spacing and interpolated linearly: the lane-change courses.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Path {
+pub struct LateralPath {
     /// x of the first sample (m).
     pub x0_m: f64,
     /// Sample spacing (m).
@@ -42,7 +42,7 @@ pub struct Path {
     pub y_m: Vec<f64>,
 }
 
-impl Path {
+impl LateralPath {
     /// Lateral position (m) at `x`, holding the end values outside the samples.
     pub fn y_at(&self, x_m: f64) -> f64 {
         let s = ((x_m - self.x0_m) / self.dx_m).clamp(0.0, (self.y_m.len() - 1) as f64);
@@ -62,6 +62,79 @@ impl Path {
         let d1 = (c - a) / (2.0 * h);
         let d2 = (c - 2.0 * b + a) / (h * h);
         d2 / (1.0 + d1 * d1).powf(1.5)
+    }
+}
+
+/// A circle driven anticlockwise, i.e. a left turn (ISO 4138 constant radius).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CirclePath {
+    /// Centre (m), world.
+    pub centre_m: [f64; 2],
+    /// Radius (m).
+    pub radius_m: f64,
+}
+
+/// The driver's reference path.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Path {
+    /// `y(x)` along +x.
+    Lateral(LateralPath),
+    /// A left-hand circle.
+    Circle(CirclePath),
+}
+
+impl Path {
+    /// The straight path y = 0 from x = 0 to `length_m`, sampled every `dx_m`.
+    pub fn straight(length_m: f64, dx_m: f64) -> Path {
+        let n = (length_m / dx_m).ceil() as usize + 1;
+        Path::Lateral(LateralPath { x0_m: 0.0, dx_m, y_m: vec![0.0; n] })
+    }
+
+    /// The point of the path about `l_d` ahead of `from` for a vehicle heading for `course_rad`:
+    /// on a lateral path the point at `x + l_d cos(course)`; on a circle the point a chord `l_d`
+    /// on from the radial projection of `from`.
+    pub fn look_ahead_point(&self, from_m: [f64; 2], course_rad: f64, l_d_m: f64) -> [f64; 2] {
+        match self {
+            Path::Lateral(p) => {
+                let xt = from_m[0] + l_d_m * course_rad.cos();
+                [xt, p.y_at(xt)]
+            }
+            Path::Circle(c) => {
+                let phi = (from_m[1] - c.centre_m[1]).atan2(from_m[0] - c.centre_m[0]);
+                let step = 2.0 * (0.5 * l_d_m / c.radius_m).min(1.0).asin();
+                let a = phi + step;
+                [c.centre_m[0] + c.radius_m * a.cos(), c.centre_m[1] + c.radius_m * a.sin()]
+            }
+        }
+    }
+
+    /// Curvature (1/m, positive turning left) of the path `distance_m` ahead of `from`.
+    pub fn curvature_ahead(&self, from_m: [f64; 2], distance_m: f64) -> f64 {
+        match self {
+            Path::Lateral(p) => p.curvature_at(from_m[0] + distance_m),
+            Path::Circle(c) => 1.0 / c.radius_m,
+        }
+    }
+
+    /// Signed lateral deviation (m) of `point` from the path, positive to the path's left.
+    pub fn deviation_m(&self, point_m: [f64; 2]) -> f64 {
+        match self {
+            Path::Lateral(p) => point_m[1] - p.y_at(point_m[0]),
+            Path::Circle(c) => c.radius_m - (point_m[0] - c.centre_m[0]).hypot(point_m[1] - c.centre_m[1]),
+        }
+    }
+
+    /// The path as a polyline (m), for plots and recordings.
+    pub fn polyline(&self) -> Vec<[f64; 2]> {
+        match self {
+            Path::Lateral(p) => p.y_m.iter().enumerate().map(|(i, &y)| [p.x0_m + i as f64 * p.dx_m, y]).collect(),
+            Path::Circle(c) => (0..=360)
+                .map(|k| {
+                    let a = (k as f64).to_radians();
+                    [c.centre_m[0] + c.radius_m * a.cos(), c.centre_m[1] + c.radius_m * a.sin()]
+                })
+                .collect(),
+        }
     }
 }
 
@@ -91,17 +164,15 @@ impl PurePursuit {
     /// response; with 0 yaw rate and sideslip it is classic pure pursuit).
     pub fn steer_rad(&self, path: &Path, rear_axle_xy_m: [f64; 2], course_rad: f64, speed_m_s: f64) -> f64 {
         let l_d = (self.preview_s * speed_m_s).max(self.min_look_ahead_m);
-        // The target: the path point at distance l_d ahead along x (paths here run along +x).
-        let xt = rear_axle_xy_m[0] + l_d * course_rad.cos();
-        let yt = path.y_at(xt);
+        let [xt, yt] = path.look_ahead_point(rear_axle_xy_m, course_rad, l_d);
         let (dx, dy) = (xt - rear_axle_xy_m[0], yt - rear_axle_xy_m[1]);
         let eta = dy.atan2(dx) - course_rad;
         let dist = (dx * dx + dy * dy).sqrt().max(1e-6);
         let feedback = (2.0 * self.wheelbase_m * eta.sin() / dist).atan();
         if self.feedforward_s > 0.0 {
             // Feed-forward: the steer of a circle with the path's curvature a little ahead.
-            let x_ff = rear_axle_xy_m[0] + self.feedforward_s * speed_m_s;
-            feedback + (self.wheelbase_m * path.curvature_at(x_ff)).atan()
+            let kappa = path.curvature_ahead(rear_axle_xy_m, self.feedforward_s * speed_m_s);
+            feedback + (self.wheelbase_m * kappa).atan()
         } else {
             feedback
         }

@@ -9,7 +9,7 @@
 //! long, 1.3 b + 0.25 wide, aligned with section 1; then a 15 m exit. Cones stand on both lane
 //! edges at the start, middle and end of sections 1, 3 and 5.
 
-use crate::driver::{Path, PurePursuit, RobotState, SpeedController, SteeringRobot};
+use crate::driver::{LateralPath, Path, PurePursuit, RobotState, SpeedController, SteeringRobot};
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::road::{Disturbance, Profile, RoadSurface, Spectrum};
 use crate::sim::{Inputs, SimOptions, Simulation, StartPose, VehicleState};
@@ -282,7 +282,10 @@ impl ManoeuvreSpec {
         let dx = 0.25;
         let n = (self.road.length_m / dx) as usize + 1;
         match self.course {
-            CourseSpec::Straight => Ok(Course { path: Path { x0_m: 0.0, dx_m: dx, y_m: vec![0.0; n] }, cones: vec![] }),
+            CourseSpec::Straight => Ok(Course {
+                path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: vec![0.0; n] }),
+                cones: vec![],
+            }),
             CourseSpec::Iso3888_2 { entry_x_m: x0 } => {
                 // ISO 3888-2: 12 m at 1.1 b + 0.25; 13.5 m gap; 11 m at b + 1, its right edge 1 m
                 // left of section 1's left edge; 12.5 m gap; 12 m exit 3 m wide whose right edge
@@ -321,7 +324,7 @@ impl ManoeuvreSpec {
                         y3 * blend(x, x0 + 11.0, x0 + 30.0) + (y5 - y3) * blend(x, x0 + 32.5, x0 + 53.0)
                     })
                     .collect();
-                Ok(Course { path: Path { x0_m: 0.0, dx_m: dx, y_m: y }, cones })
+                Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones })
             }
             CourseSpec::Iso3888_1 { entry_x_m: x0 } => {
                 let b = width_m;
@@ -367,7 +370,7 @@ impl ManoeuvreSpec {
                         offset * (blend(x, x0 + 10.0, x0 + 50.0) - blend(x, x0 + 65.0, x0 + 100.0))
                     })
                     .collect();
-                Ok(Course { path: Path { x0_m: 0.0, dx_m: dx, y_m: y }, cones })
+                Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones })
             }
         }
     }
@@ -478,7 +481,7 @@ pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Co
         };
         sim.step(&Inputs { handwheel_rad: handwheel, drive, brake })?;
         let s = *sim.state();
-        t.path_error_m.push(s.position_m[1] - course.path.y_at(s.position_m[0]));
+        t.path_error_m.push(course.path.deviation_m([s.position_m[0], s.position_m[1]]));
         t.states.push(s);
         t.demands.push([drive, brake]);
         if s.roll_pitch_yaw_rad[0].abs() > 60f64.to_radians() {

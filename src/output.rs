@@ -99,11 +99,12 @@ pub fn write_figures(dir: &Path, course: &Course, t: &Telemetry, m: &Metrics) ->
     }
     let x = ch(&|s| s.position_m[0]);
     let y = ch(&|s| s.position_m[1]);
-    let px: Vec<f64> = (0..course.path.y_m.len()).map(|i| course.path.x0_m + i as f64 * course.path.dx_m).collect();
+    let polyline = course.path.polyline();
+    let px: Vec<f64> = polyline.iter().map(|p| p[0]).collect();
+    let py: Vec<f64> = polyline.iter().map(|p| p[1]).collect();
     let cx: Vec<f64> = course.cones.iter().map(|c| c.x_m).collect();
     let cy: Vec<f64> = course.cones.iter().map(|c| c.y_m).collect();
-    let mut series =
-        vec![Series { label: "CoG", x: &x, y: &y }, Series { label: "reference path", x: &px, y: &course.path.y_m }];
+    let mut series = vec![Series { label: "CoG", x: &x, y: &y }, Series { label: "reference path", x: &px, y: &py }];
     if !cx.is_empty() {
         series.push(Series { label: "cones", x: &cx, y: &cy });
     }

@@ -104,14 +104,8 @@ impl Recording {
             )
             .map_err(e)?;
         }
-        let path_pts: Vec<[f32; 3]> = course
-            .path
-            .y_m
-            .iter()
-            .enumerate()
-            .step_by(4)
-            .map(|(i, y)| [(course.path.x0_m + i as f64 * course.path.dx_m) as f32, *y as f32, 0.02])
-            .collect();
+        let path_pts: Vec<[f32; 3]> =
+            course.path.polyline().iter().step_by(4).map(|p| [p[0] as f32, p[1] as f32, 0.02]).collect();
         rec.log_static(format!("{prefix}/world/path"), &rerun::LineStrips3D::new([path_pts])).map_err(e)?;
         let g = &vehicle.spec.geometry;
         let centre_x = 0.5 * (g.cg_to_front_axle_m - g.cg_to_rear_axle_m);

@@ -1,7 +1,7 @@
 //! Driver inputs against their definitions: the FMVSS 126 sine-with-dwell profile, the NHTSA
 //! fishhook's roll-rate dwell, the SIS ramp, and the pure-pursuit steer on a circle.
 
-use ridelab::driver::{Path, PurePursuit, RobotState, SteeringRobot};
+use ridelab::driver::{CirclePath, LateralPath, Path, PurePursuit, RobotState, SteeringRobot};
 
 #[test]
 fn sine_with_dwell_follows_fmvss_126() {
@@ -60,10 +60,17 @@ fn pure_pursuit_on_a_circle_steers_the_circle() {
     let dx = 0.05;
     let n = 400;
     let y: Vec<f64> = (0..n).map(|i| radius - (radius * radius - (i as f64 * dx).powi(2)).sqrt()).collect();
-    let path = Path { x0_m: 0.0, dx_m: dx, y_m: y };
+    let lateral = LateralPath { x0_m: 0.0, dx_m: dx, y_m: y };
+    let path = Path::Lateral(lateral.clone());
     let pp = PurePursuit { min_look_ahead_m: 5.0, preview_s: 0.0, wheelbase_m: l, feedforward_s: 0.0 };
     let delta = pp.steer_rad(&path, [0.0, 0.0], 0.0, 10.0);
     // The look-ahead point lies on the circle at x = 5 m; its chord is a little longer than 5 m.
     assert!((delta - (l / radius).atan()).abs() < 2e-4, "delta {delta} vs {}", (l / radius).atan());
-    assert!((path.curvature_at(5.0) - 1.0 / radius).abs() < 1e-4);
+    assert!((lateral.curvature_at(5.0) - 1.0 / radius).abs() < 1e-4);
+    // The same circle as a circle path: its look-ahead point is a 5 m chord on, so the steer is
+    // atan(L / R) exactly (to rounding).
+    let circle = Path::Circle(CirclePath { centre_m: [0.0, radius], radius_m: radius });
+    let delta = pp.steer_rad(&circle, [0.0, 0.0], 0.0, 10.0);
+    assert!((delta - (l / radius).atan()).abs() < 1e-12, "circle: delta {delta} vs {}", (l / radius).atan());
+    assert!((circle.deviation_m([0.0, -1.0]) + 1.0).abs() < 1e-12, "1 m outside the circle is -1 m");
 }

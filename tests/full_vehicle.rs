@@ -66,29 +66,6 @@ fn bounce_pitch_and_wheel_hop_frequencies_match_the_linearised_model_within_3_pe
     }
 }
 
-fn run_at_constant_steer(v: &Vehicle, speed: f64, handwheel: f64, seconds: f64) -> (f64, f64, f64) {
-    // A left-hand circle of radius ~135 m from (300, -140) stays on the 600 m square.
-    let start = StartPose { x_m: 300.0, y_m: -140.0, yaw_rad: 0.0, speed_m_s: speed };
-    let road = RoadSurface::flat(600.0, 600.0);
-    let mut sim = Simulation::new(v, road, start, SimOptions::default()).unwrap();
-    let mut speed_ctl = ridelab::driver::SpeedController::new(0.5, 0.2);
-    let n = (seconds / 1e-3) as usize;
-    let (mut r_sum, mut ay_sum, mut roll_sum, mut count) = (0.0, 0.0, 0.0, 0.0);
-    for i in 0..n {
-        let s = *sim.state();
-        let (drive, brake) = speed_ctl.update(speed, s.velocity_body_m_s[0], 1e-3);
-        sim.step(&Inputs { handwheel_rad: handwheel, drive, brake }).unwrap();
-        if i > n / 2 {
-            let s = sim.state();
-            r_sum += s.angular_velocity_body_rad_s[2];
-            ay_sum += s.acceleration_body_m_s2[1];
-            roll_sum += s.roll_pitch_yaw_rad[0];
-            count += 1.0;
-        }
-    }
-    (r_sum / count, ay_sum / count, roll_sum / count)
-}
-
 #[test]
 fn steady_cornering_yaw_rate_gain_matches_the_single_track_model_within_5_percent() {
     // Constant steer at rising speed, lateral acceleration below 0.2 g: yaw-rate gain r / delta
@@ -102,7 +79,8 @@ fn steady_cornering_yaw_rate_gain_matches_the_single_track_model_within_5_percen
     let delta = handwheel / ratio;
     let l = v.wheelbase_m();
     for speed in [6.0, 10.0, 14.0] {
-        let (r, ay, roll) = run_at_constant_steer(&v, speed, handwheel, 12.0);
+        let turn = ridelab::inspect::steady_turn(&v, speed, handwheel, 12.0).unwrap();
+        let (r, ay, roll) = (turn.yaw_rate_rad_s, turn.lateral_accel_m_s2, turn.roll_rad);
         assert!(ay.abs() < 0.2 * GRAVITY_M_S2, "a_y {ay} above 0.2 g at {speed} m/s");
         let gain = r / delta;
         let expected = st.yaw_rate_gain_per_s(speed);

@@ -26,8 +26,9 @@ fn iso3888_1_cones_follow_the_standard_for_the_van_width() {
         let c = &course.cones[6 * i + 1];
         assert!((c.y_m - (yc - w / 2.0)).abs() < 1e-9, "{c:?}");
     }
-    assert!((course.path.y_at(x0 + 57.5) - 3.5).abs() < 1e-9);
-    assert!(course.path.y_at(x0 + 7.0).abs() < 1e-9 && course.path.y_at(x0 + 102.0).abs() < 1e-9);
+    let ridelab::driver::Path::Lateral(path) = &course.path else { panic!("a lane change has a lateral path") };
+    assert!((path.y_at(x0 + 57.5) - 3.5).abs() < 1e-9);
+    assert!(path.y_at(x0 + 7.0).abs() < 1e-9 && path.y_at(x0 + 102.0).abs() < 1e-9);
 }
 
 #[test]

@@ -3,6 +3,7 @@
 use ridelab::Result;
 use ridelab::curves::CurvesFile;
 use ridelab::error::Error;
+use ridelab::lumped::Integrator;
 use ridelab::optimise::{Model, Objective, Optimum, Problem, grid, optimise};
 use ridelab::recording::write_history_recording;
 use ridelab::road::{RoadClass, Spectrum};
@@ -40,6 +41,10 @@ pub struct ProblemArgs {
     /// Integration step (s) [default: 0.001].
     #[arg(long)]
     dt_s: Option<f64>,
+    /// Time integrator: adams-bashforth-4 (one model evaluation a step) or runge-kutta-4 (four;
+    /// the cross-check) [default: adams-bashforth-4].
+    #[arg(long, value_parser = ["adams-bashforth-4", "runge-kutta-4"])]
+    integrator: Option<String>,
     /// Weights w1,w2[,w3] of eqs 21-22 [default: 1,1,1].
     #[arg(long, value_delimiter = ',')]
     weights: Option<Vec<f64>>,
@@ -92,6 +97,9 @@ impl ProblemArgs {
         }
         if let Some(dt) = self.dt_s {
             p.dt_s = dt;
+        }
+        if let Some(i) = &self.integrator {
+            p.integrator = if i == "runge-kutta-4" { Integrator::RungeKutta4 } else { Integrator::AdamsBashforth4 };
         }
         // The road is long enough for the run with a margin.
         p.road.length_m = p.road.length_m.max(p.speed_m_s * p.duration_s * 1.1 + 10.0);
