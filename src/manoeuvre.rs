@@ -194,6 +194,26 @@ pub struct Criteria {
     /// FMVSS 126 lateral stability and responsiveness (sine with dwell only).
     #[serde(default)]
     pub fmvss126: bool,
+    /// ISO 7401 (step steer only): longest yaw-rate response time (s).
+    pub max_yaw_rate_response_time_s: Option<f64>,
+    /// ISO 7401: longest lateral-acceleration response time (s).
+    pub max_lateral_accel_response_time_s: Option<f64>,
+    /// ISO 7401: longest yaw-rate peak response time (s).
+    pub max_yaw_rate_peak_response_time_s: Option<f64>,
+    /// ISO 7401: largest yaw-rate overshoot, peak / steady - 1.
+    pub max_yaw_rate_overshoot: Option<f64>,
+}
+
+impl Criteria {
+    /// The ISO 7401 step-steer criteria given, by key.
+    pub fn step_response_limits(&self) -> [(&'static str, Option<f64>); 4] {
+        [
+            ("max_yaw_rate_response_time_s", self.max_yaw_rate_response_time_s),
+            ("max_lateral_accel_response_time_s", self.max_lateral_accel_response_time_s),
+            ("max_yaw_rate_peak_response_time_s", self.max_yaw_rate_peak_response_time_s),
+            ("max_yaw_rate_overshoot", self.max_yaw_rate_overshoot),
+        ]
+    }
 }
 
 /// A manoeuvre file.
@@ -273,6 +293,16 @@ impl ManoeuvreSpec {
                 check_range(f, "course.entry_x_m", entry_x_m, 10.0, self.road.length_m - 70.0)?;
             }
             CourseSpec::Straight => {}
+        }
+        let is_step = matches!(self.steering, Some(SteeringSpec::Step { .. }));
+        for (key, limit) in self.criteria.step_response_limits() {
+            if let Some(limit) = limit {
+                let key = format!("criteria.{key}");
+                check_range(f, &key, limit, 0.0, 100.0)?;
+                if !is_step {
+                    return Err(Error::input(f, key, "an ISO 7401 criterion needs `steering.type = \"step\"`"));
+                }
+            }
         }
         Ok(())
     }
@@ -418,6 +448,8 @@ pub struct Telemetry {
     pub amplitude_rad: Option<f64>,
     /// The amplitude as a multiple of delta_0.3g, when given so.
     pub amplitude_multiple: Option<f64>,
+    /// The open-loop steering robot, if one steered.
+    pub robot: Option<SteeringRobot>,
 }
 
 /// Runs `vehicle` (scales applied) through the manoeuvre `spec` read from `file`.
@@ -446,6 +478,7 @@ pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Co
         Some(st) => Some(robot_for(st, file, vehicle)?),
     };
     let mut robot_state = RobotState::default();
+    t.robot = robot;
     if let Some(r) = &robot {
         t.amplitude_rad = amplitude_of(r);
         t.amplitude_multiple = match &spec.steering {

@@ -1,8 +1,11 @@
 //! Manoeuvre runs of the full vehicle: course geometry from ISO 3888-1 by hand, a straight ride
-//! run (Parseval check of the PSDs), rollover handled as a result, bad manoeuvre files.
+//! run (Parseval check of the PSDs), rollover handled as a result, bad manoeuvre files; ISO 7401
+//! step-response measures against an analytic second-order response and the single-track model.
 
-use ridelab::manoeuvre::{ManoeuvreSpec, run};
-use ridelab::metrics::{body_point_accel_m_s2, compute};
+use ridelab::driver::SteeringRobot;
+use ridelab::manoeuvre::{ManoeuvreSpec, Telemetry, run};
+use ridelab::metrics::{body_point_accel_m_s2, compute, step_response, verdicts};
+use ridelab::sim::VehicleState;
 use ridelab::vehicle::Vehicle;
 use std::path::Path;
 
@@ -222,6 +225,7 @@ fn sine_with_dwell_computes_the_fmvss126_criteria() {
     assert!(f.yaw_rate_ratio_1_00_s.is_finite() && f.yaw_rate_ratio_1_75_s.is_finite());
     assert!(f.lateral_displacement_1_07_s_m > 0.5);
     assert!(!f.responsiveness_applies, "3.5 x delta_0.3g is below the 5 x of the responsiveness limit");
+    assert!(m.step_response.is_none(), "no step-response measures for a sine with dwell");
     let verdicts = ridelab::metrics::verdicts(&spec.criteria, &m);
     assert!(verdicts.iter().filter(|v| v.criterion.starts_with("FMVSS 126")).count() == 2);
 }
@@ -260,4 +264,126 @@ fn iso3888_2_cones_follow_the_standard_for_the_van_width() {
             && (c[13].y_m + 1.1392).abs() < 1e-9
             && (c[12].y_m - 1.8608).abs() < 1e-9
     );
+}
+
+/// Unit step response of a second-order system, `1 - e^(-zeta w t) (cos w_d t + zeta / sqrt(1 -
+/// zeta^2) sin w_d t)`, `w_d = w sqrt(1 - zeta^2)` (zero before t = 0).
+fn second_order(zeta: f64, w_rad_s: f64, t_s: f64) -> f64 {
+    if t_s <= 0.0 {
+        return 0.0;
+    }
+    let root = (1.0 - zeta * zeta).sqrt();
+    let wd = w_rad_s * root;
+    1.0 - (-zeta * w_rad_s * t_s).exp() * ((wd * t_s).cos() + zeta / root * (wd * t_s).sin())
+}
+
+#[test]
+fn step_response_measures_match_an_analytic_second_order_response() {
+    // Handwheel ramp 1.000 -> 1.050 s to 30 deg: t0 (50 %) = 1.025 s. From t0 the yaw rate follows
+    // a second-order step (zeta 0.4, 1 Hz natural frequency) to 0.2 rad/s and a_y a first-order
+    // lag (T = 0.15 s) to 4 m/s^2; 6 s at 1 kHz, so the last second is steady to 5e-5.
+    let (zeta, w) = (0.4, 2.0 * std::f64::consts::PI);
+    let (h, r_ss, ay_ss, lag) = (30f64.to_radians(), 0.2, 4.0, 0.15);
+    let t0 = 1.025;
+    let states = (1..=6000)
+        .map(|i| {
+            let t = i as f64 * 1e-3;
+            let y = second_order(zeta, w, t - t0);
+            let first = if t > t0 { 1.0 - (-(t - t0) / lag).exp() } else { 0.0 };
+            VehicleState {
+                t_s: t,
+                handwheel_rad: h * ((t - 1.0) / 0.05).clamp(0.0, 1.0),
+                angular_velocity_body_rad_s: [0.0, 0.0, r_ss * y],
+                acceleration_body_m_s2: [0.0, ay_ss * first, 0.0],
+                velocity_body_m_s: [22.0, 0.0, 0.0],
+                sideslip_rad: -0.01 * y,
+                roll_pitch_yaw_rad: [0.04 * y, 0.0, 0.0],
+                ..Default::default()
+            }
+        })
+        .collect();
+    let robot = SteeringRobot::Step { start_s: 1.0, angle_rad: h, rate_rad_s: h / 0.05 };
+    let mut t = Telemetry { states, dt_s: 1e-3, ending: "time limit".into(), robot: Some(robot), ..Default::default() };
+    let s = step_response(&t).expect("a step");
+    // Analytic references: peak at pi / w_d with overshoot exp(-pi zeta / sqrt(1 - zeta^2)) =
+    // exp(-1.3711) = 0.2538; the first-order lag reaches 90 % at T ln 10 = 0.3454 s; the
+    // second order's 90 % time by bisection of its closed form.
+    let root = (1.0 - zeta * zeta).sqrt();
+    let t_peak = std::f64::consts::PI / (w * root);
+    let overshoot = (-std::f64::consts::PI * zeta / root).exp();
+    let (mut lo, mut hi) = (0.0, t_peak);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if second_order(zeta, w, mid) < 0.9 { lo = mid } else { hi = mid }
+    }
+    let t90 = 0.5 * (lo + hi);
+    assert!((overshoot - 0.2538).abs() < 1e-4 && (t_peak - 0.5455).abs() < 1e-4);
+    let close = |a: Option<f64>, b: f64, tol: f64| a.is_some_and(|a| (a - b).abs() < tol);
+    assert!((s.t0_s - t0).abs() < 1e-6, "t0 {}", s.t0_s);
+    assert!(close(s.yaw_rate_response_time_s, t90, 1e-3), "{:?} vs {t90}", s.yaw_rate_response_time_s);
+    assert!(close(s.lateral_accel_response_time_s, lag * 10f64.ln(), 1e-3), "{:?}", s.lateral_accel_response_time_s);
+    assert!(close(s.yaw_rate_peak_response_time_s, t_peak, 1e-3), "{:?} vs {t_peak}", s.yaw_rate_peak_response_time_s);
+    assert!((s.yaw_rate_overshoot - overshoot).abs() < 5e-4, "{} vs {overshoot}", s.yaw_rate_overshoot);
+    assert!(close(s.yaw_rate_peak_deg_s, (r_ss * (1.0 + overshoot)).to_degrees(), 0.01));
+    // Steady values and gains.
+    assert!((s.yaw_rate_steady_deg_s - r_ss.to_degrees()).abs() < 1e-3);
+    assert!((s.lateral_accel_steady_m_s2 - ay_ss).abs() < 1e-6);
+    assert!((s.sideslip_steady_deg + 0.01f64.to_degrees()).abs() < 1e-4);
+    assert!((s.roll_steady_deg - 0.04f64.to_degrees()).abs() < 1e-4);
+    assert!((s.speed_steady_m_s - 22.0).abs() < 1e-12 && (s.handwheel_steady_deg - 30.0).abs() < 1e-9);
+    assert!((s.yaw_rate_gain_per_s - r_ss / h).abs() < 1e-4 * r_ss / h);
+    assert!((s.lateral_accel_gain_m_s2_per_deg - ay_ss / 30.0).abs() < 1e-9);
+    // A critically damped response has no peak: no peak time, no overshoot.
+    for st in &mut t.states {
+        let tau = st.t_s - t0;
+        st.angular_velocity_body_rad_s[2] =
+            if tau > 0.0 { r_ss * (1.0 - (1.0 + w * tau) * (-w * tau).exp()) } else { 0.0 };
+    }
+    let s = step_response(&t).unwrap();
+    assert!(s.yaw_rate_peak_response_time_s.is_none() && s.yaw_rate_overshoot == 0.0);
+    // Only a step steer has these measures.
+    t.robot = Some(SteeringRobot::Ramp { start_s: 1.0, rate_rad_s: 0.2 });
+    assert!(step_response(&t).is_none());
+}
+
+#[test]
+fn step_steer_response_times_are_plausible_and_the_gain_is_near_the_single_track_model() {
+    let file = Path::new("manoeuvres/step-steer.toml");
+    let spec = ManoeuvreSpec::load(file).unwrap();
+    let v = van();
+    let (course, t) = run(&spec, file, &v).unwrap();
+    let m = compute(&v, &course, &t);
+    let s = m.step_response.expect("step-response measures");
+    eprintln!("{s:?}");
+    for (name, x) in [
+        ("yaw rate response time", s.yaw_rate_response_time_s),
+        ("a_y response time", s.lateral_accel_response_time_s),
+        ("yaw rate peak response time", s.yaw_rate_peak_response_time_s),
+    ] {
+        assert!(x.is_some_and(|x| x > 0.1 && x < 1.0), "{name}: {x:?}");
+    }
+    assert!(s.yaw_rate_overshoot >= 0.0 && s.yaw_rate_overshoot < 0.3, "overshoot {}", s.yaw_rate_overshoot);
+    // Steady-state yaw-rate gain per handwheel angle against the single-track model,
+    // v / (L + K v^2) / i at the steady speed (Gillespie eq 6-21). The CommonRoad tyre's
+    // cornering stiffness is proportional to load, so the single track has K = 0; the rapier van
+    // understeers (camber with roll; about 0.4 deg/g at this 0.44 g), which at 80 km/h lowers
+    // the gain by 12.6 % (measured). Checked: below the neutral-steer gain, by less than 15 %.
+    let tyre = ridelab::tyre::read_tir(&v.resolve(&v.full().unwrap().tyre_file)).unwrap();
+    let st = ridelab::linear::SingleTrack::new(&v, |fz| tyre.cornering_stiffness_n_per_rad(fz));
+    let expected = st.yaw_rate_gain_per_s(s.speed_steady_m_s) / v.full().unwrap().steering_ratio;
+    let ratio = s.yaw_rate_gain_per_s / expected;
+    eprintln!(
+        "yaw-rate gain {:.4} 1/s, single track {expected:.4} 1/s ({:+.1} %)",
+        s.yaw_rate_gain_per_s,
+        100.0 * (ratio - 1.0)
+    );
+    assert!(ratio > 0.85 && ratio < 1.0, "gain {:.4} vs single track {expected:.4}", s.yaw_rate_gain_per_s);
+    // Steady a_y = v r (the turn is steady).
+    let vr = s.speed_steady_m_s * s.yaw_rate_steady_deg_s.to_radians();
+    assert!((s.lateral_accel_steady_m_s2 / vr - 1.0).abs() < 0.01, "a_y {} vs v r {vr}", s.lateral_accel_steady_m_s2);
+    // The file's ISO 7401 criteria are judged.
+    let v = verdicts(&spec.criteria, &m);
+    for c in ["yaw rate response time (s)", "a_y response time (s)", "yaw rate overshoot"] {
+        assert!(v.iter().any(|x| x.criterion == c && x.pass), "{c}: {v:?}");
+    }
 }

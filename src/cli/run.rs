@@ -3,6 +3,7 @@
 use ridelab::Result;
 use ridelab::curves::CurvesFile;
 use ridelab::manoeuvre::ManoeuvreSpec;
+use ridelab::metrics::{Metrics, StepResponse, Verdict};
 use ridelab::vehicle::Vehicle;
 use std::path::PathBuf;
 
@@ -63,6 +64,16 @@ pub fn run(a: Args) -> Result<()> {
         started.elapsed().as_secs_f64(),
     )?;
     println!("{} ({}): {} after {:.2} s", spec.name, a.manoeuvre.display(), metrics.ending, metrics.duration_s);
+    print_headline(&metrics);
+    if let Some(s) = &metrics.step_response {
+        print_step_response(s);
+    }
+    print_verdicts(&verdicts);
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+fn print_headline(metrics: &Metrics) {
     println!(
         "max |roll| {:.2} deg, max |roll rate| {:.2} deg/s, peak yaw rate {:.2} deg/s, peak a_y {:.2} m/s^2, max path deviation {:.3} m",
         metrics.max_abs_roll_deg,
@@ -71,7 +82,37 @@ pub fn run(a: Args) -> Result<()> {
         metrics.peak_lateral_accel_m_s2,
         metrics.max_path_deviation_m
     );
-    for v in &verdicts {
+}
+
+/// The ISO 7401 measures, times from t0.
+fn print_step_response(s: &StepResponse) {
+    let time = |t: Option<f64>| t.map_or_else(|| "-".to_string(), |t| format!("{t:.3} s"));
+    println!(
+        "ISO 7401 step: t0 {:.3} s (50 % of {:.2} deg handwheel); steady yaw rate {:.2} deg/s, a_y {:.2} m/s^2, \
+         sideslip {:.2} deg, roll {:.2} deg at {:.2} m/s",
+        s.t0_s,
+        s.handwheel_steady_deg,
+        s.yaw_rate_steady_deg_s,
+        s.lateral_accel_steady_m_s2,
+        s.sideslip_steady_deg,
+        s.roll_steady_deg,
+        s.speed_steady_m_s
+    );
+    println!(
+        "  response time yaw rate {}, a_y {}; yaw-rate peak {} at {} (overshoot {:.1} %); gains r/delta_H {:.4} 1/s, \
+         a_y/delta_H {:.4} m/s^2/deg",
+        time(s.yaw_rate_response_time_s),
+        time(s.lateral_accel_response_time_s),
+        s.yaw_rate_peak_deg_s.map_or_else(|| "-".to_string(), |p| format!("{p:.2} deg/s")),
+        time(s.yaw_rate_peak_response_time_s),
+        100.0 * s.yaw_rate_overshoot,
+        s.yaw_rate_gain_per_s,
+        s.lateral_accel_gain_m_s2_per_deg
+    );
+}
+
+fn print_verdicts(verdicts: &[Verdict]) {
+    for v in verdicts {
         println!(
             "  {:<28} {:>10.4} (limit {:>8.4})  {}",
             v.criterion,
@@ -80,6 +121,4 @@ pub fn run(a: Args) -> Result<()> {
             if v.pass { "pass" } else { "FAIL" }
         );
     }
-    println!("wrote {}", out.display());
-    Ok(())
 }
