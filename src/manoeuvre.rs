@@ -111,12 +111,14 @@ pub enum SteeringSpec {
     SineWithDwell {
         /// Start of steer (s).
         start_s: f64,
-        /// Amplitude.
+        /// Amplitude; with a `series`, only its `sis_file` and `max_deg` (the cap).
         amplitude: Amplitude,
         /// Frequency (Hz).
         frequency_hz: f64,
         /// Dwell (s).
         dwell_s: f64,
+        /// The FMVSS 126 amplitude series (S7.9.3, S7.9.4): one run per amplitude.
+        series: Option<AmplitudeSeries>,
     },
     /// NHTSA fishhook with roll-rate dwell.
     Fishhook {
@@ -146,6 +148,73 @@ pub struct Amplitude {
     pub sis_file: Option<PathBuf>,
     /// Largest amplitude (deg).
     pub max_deg: Option<f64>,
+}
+
+/// An amplitude series in multiples of delta_0.3g (FMVSS 126 S7.9.3-S7.9.4): from
+/// `from_sis_multiple` in steps of `step_sis_multiple` up to the final amplitude, the larger of
+/// `to_sis_multiple` delta_0.3g and `min_last_deg`, capped at the amplitude's `max_deg`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AmplitudeSeries {
+    /// First amplitude (multiple of delta_0.3g; the standard's 1.5).
+    pub from_sis_multiple: f64,
+    /// Increment (multiple of delta_0.3g; the standard's 0.5).
+    pub step_sis_multiple: f64,
+    /// Last amplitude (multiple of delta_0.3g; the standard's 6.5).
+    pub to_sis_multiple: f64,
+    /// The last amplitude is at least this (deg; the standard's 270).
+    #[serde(default)]
+    pub min_last_deg: f64,
+}
+
+/// Most runs one series may ask for.
+pub const MAX_SERIES_RUNS: usize = 100;
+
+/// One amplitude of a series.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SeriesAmplitude {
+    /// Position in the series, from 1.
+    pub index: usize,
+    /// Amplitude as a multiple of delta_0.3g.
+    pub sis_multiple: f64,
+    /// Handwheel amplitude (deg).
+    pub amplitude_deg: f64,
+}
+
+impl SeriesAmplitude {
+    /// A label for tables: `1.5 x (31.0 deg)`, `6.25 x (300.0 deg)`.
+    pub fn label(&self) -> String {
+        let k = self.sis_multiple;
+        let k = if ((k * 10.0).round() - k * 10.0).abs() < 1e-6 { format!("{k:.1}") } else { format!("{k:.2}") };
+        format!("{k} x ({:.1} deg)", self.amplitude_deg)
+    }
+
+    /// The run's output sub-directory: `01_31.0deg`.
+    pub fn dir_name(&self) -> String {
+        format!("{:02}_{:.1}deg", self.index, self.amplitude_deg)
+    }
+}
+
+impl AmplitudeSeries {
+    /// The amplitudes of the series for `delta_0_3g_deg`, in the order they are run, capped at
+    /// `cap_deg`: `k_i = from + i step` while `k_i delta` lies below the final amplitude
+    /// `min(max(to delta, min_last_deg), cap)`, then the final amplitude itself (S7.9.4: the last
+    /// run is that amplitude even when it is not a whole step).
+    pub fn amplitudes(&self, delta_0_3g_deg: f64, cap_deg: Option<f64>) -> Vec<SeriesAmplitude> {
+        let last = (self.to_sis_multiple * delta_0_3g_deg).max(self.min_last_deg).min(cap_deg.unwrap_or(f64::INFINITY));
+        let tol = 1e-9 * last.abs().max(1.0);
+        let mut out = Vec::new();
+        for i in 0.. {
+            let k = self.from_sis_multiple + i as f64 * self.step_sis_multiple;
+            let deg = k * delta_0_3g_deg;
+            if deg >= last - tol || out.len() > MAX_SERIES_RUNS {
+                break;
+            }
+            out.push(SeriesAmplitude { index: out.len() + 1, sis_multiple: k, amplitude_deg: deg });
+        }
+        out.push(SeriesAmplitude { index: out.len() + 1, sis_multiple: last / delta_0_3g_deg, amplitude_deg: last });
+        out
+    }
 }
 
 /// Driver settings.
@@ -304,7 +373,46 @@ impl ManoeuvreSpec {
                 }
             }
         }
+        if let Some(SteeringSpec::SineWithDwell { amplitude, series: Some(series), .. }) = &self.steering {
+            let key = "steering.series";
+            check_positive(f, &format!("{key}.from_sis_multiple"), series.from_sis_multiple)?;
+            check_positive(f, &format!("{key}.step_sis_multiple"), series.step_sis_multiple)?;
+            check_positive(f, &format!("{key}.to_sis_multiple"), series.to_sis_multiple)?;
+            check_range(f, &format!("{key}.min_last_deg"), series.min_last_deg, 0.0, 3600.0)?;
+            if series.to_sis_multiple < series.from_sis_multiple {
+                return Err(Error::input(
+                    f,
+                    format!("{key}.to_sis_multiple"),
+                    format!(
+                        "must be >= from_sis_multiple ({}), got {}",
+                        series.from_sis_multiple, series.to_sis_multiple
+                    ),
+                ));
+            }
+            let n = (series.to_sis_multiple - series.from_sis_multiple) / series.step_sis_multiple;
+            if n > MAX_SERIES_RUNS as f64 {
+                return Err(Error::input(f, key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
+            }
+            if amplitude.deg.is_some() || amplitude.sis_multiple.is_some() || amplitude.sis_file.is_none() {
+                return Err(Error::input(
+                    f,
+                    "steering.amplitude",
+                    "with a series give only `sis_file` (and `max_deg`): the series sets the multiples",
+                ));
+            }
+            if let Some(cap) = amplitude.max_deg {
+                check_positive(f, "steering.amplitude.max_deg", cap)?;
+            }
+        }
         Ok(())
+    }
+
+    /// The amplitude series of the steering input, if it has one.
+    pub fn series(&self) -> Option<&AmplitudeSeries> {
+        match &self.steering {
+            Some(SteeringSpec::SineWithDwell { series, .. }) => series.as_ref(),
+            _ => None,
+        }
     }
 
     /// The course for a vehicle of width `width_m`; errors when a lane is narrower than it.
@@ -453,7 +561,16 @@ pub struct Telemetry {
 }
 
 /// Runs `vehicle` (scales applied) through the manoeuvre `spec` read from `file`.
+///
+/// A spec with an amplitude series is an error here: [`run_series`] runs it.
 pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Course, Telemetry)> {
+    if spec.series().is_some() {
+        return Err(Error::input(
+            file,
+            "steering.series",
+            "an amplitude series is one run per amplitude: it runs with `ridelab run` or `ridelab check`",
+        ));
+    }
     let course = spec.course(file, vehicle.spec.geometry.width_m)?;
     let track = 0.5 * (vehicle.front.track_m + vehicle.rear.track_m);
     let road = spec.road_surface(track);
@@ -554,21 +671,22 @@ fn amplitude_of(r: &SteeringRobot) -> Option<f64> {
     }
 }
 
+/// delta_0.3g (deg) of `vehicle`: runs the SIS manoeuvre `sis` (relative to `file`).
+pub fn delta_0_3g_deg(sis: &FsPath, file: &FsPath, vehicle: &Vehicle) -> Result<f64> {
+    let sis_path = file.parent().map_or_else(|| sis.to_path_buf(), |d| d.join(sis));
+    let sis_spec = ManoeuvreSpec::load(&sis_path)?;
+    let (c, t) = run(&sis_spec, &sis_path, vehicle)?;
+    let m = crate::metrics::compute(vehicle, &c, &t);
+    m.handwheel_at_0_3g_deg
+        .ok_or_else(|| Error::numerical(sis_path.display(), "the SIS run never reached 0.3 g: no delta_0.3g"))
+}
+
 /// The handwheel amplitude (rad) of `a`, running the SIS when it is given as a multiple of
 /// delta_0.3g.
 fn resolve_amplitude(a: &Amplitude, file: &FsPath, key: &str, vehicle: &Vehicle) -> Result<f64> {
     let deg = match (a.deg, a.sis_multiple, &a.sis_file) {
         (Some(d), None, None) => d,
-        (None, Some(k), Some(sis)) => {
-            let sis_path = file.parent().map_or_else(|| sis.clone(), |d| d.join(sis));
-            let sis_spec = ManoeuvreSpec::load(&sis_path)?;
-            let (c, t) = run(&sis_spec, &sis_path, vehicle)?;
-            let m = crate::metrics::compute(vehicle, &c, &t);
-            let d = m.handwheel_at_0_3g_deg.ok_or_else(|| {
-                Error::numerical(sis_path.display(), "the SIS run never reached 0.3 g: no delta_0.3g")
-            })?;
-            k * d
-        }
+        (None, Some(k), Some(sis)) => k * delta_0_3g_deg(sis, file, vehicle)?,
         _ => {
             return Err(Error::input(file, key, "give either `deg`, or `sis_multiple` with `sis_file`"));
         }
@@ -587,7 +705,7 @@ fn robot_for(spec: &SteeringSpec, file: &FsPath, vehicle: &Vehicle) -> Result<St
             angle_rad: resolve_amplitude(amplitude, file, key, vehicle)?,
             rate_rad_s: rate_deg_s.to_radians(),
         },
-        SteeringSpec::SineWithDwell { start_s, amplitude, frequency_hz, dwell_s } => SteeringRobot::SineWithDwell {
+        SteeringSpec::SineWithDwell { start_s, amplitude, frequency_hz, dwell_s, .. } => SteeringRobot::SineWithDwell {
             start_s: *start_s,
             amplitude_rad: resolve_amplitude(amplitude, file, key, vehicle)?,
             frequency_hz: *frequency_hz,
@@ -603,6 +721,87 @@ fn robot_for(spec: &SteeringSpec, file: &FsPath, vehicle: &Vehicle) -> Result<St
             }
         }
     })
+}
+
+/// The plan of an amplitude series: delta_0.3g and the amplitudes in run order.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeriesPlan {
+    /// delta_0.3g of the vehicle (deg), from the SIS file.
+    pub delta_0_3g_deg: f64,
+    /// Amplitudes in run order.
+    pub amplitudes: Vec<SeriesAmplitude>,
+}
+
+/// The plan of `spec`'s amplitude series for `vehicle` (runs the SIS once); `None` without a
+/// series.
+pub fn series_plan(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<Option<SeriesPlan>> {
+    let Some(SteeringSpec::SineWithDwell { amplitude, series: Some(series), .. }) = &spec.steering else {
+        return Ok(None);
+    };
+    let sis =
+        amplitude.sis_file.as_ref().ok_or_else(|| Error::input(file, "steering.amplitude", "needs `sis_file`"))?;
+    let delta = delta_0_3g_deg(sis, file, vehicle)?;
+    let amplitudes = series.amplitudes(delta, amplitude.max_deg);
+    if amplitudes.len() > MAX_SERIES_RUNS {
+        return Err(Error::input(
+            file,
+            "steering.series",
+            format!("asks for more than {MAX_SERIES_RUNS} runs with delta_0.3g = {delta:.2} deg"),
+        ));
+    }
+    Ok(Some(SeriesPlan { delta_0_3g_deg: delta, amplitudes }))
+}
+
+/// One run of a series at amplitude `a`: the spec with `a` as its fixed amplitude.
+pub fn run_amplitude(
+    spec: &ManoeuvreSpec,
+    file: &FsPath,
+    vehicle: &Vehicle,
+    a: &SeriesAmplitude,
+) -> Result<(Course, Telemetry)> {
+    let mut one = spec.clone();
+    if let Some(SteeringSpec::SineWithDwell { amplitude, series, .. }) = &mut one.steering {
+        *amplitude = Amplitude { deg: Some(a.amplitude_deg), sis_multiple: None, sis_file: None, max_deg: None };
+        *series = None;
+    }
+    let (course, mut t) = run(&one, file, vehicle)?;
+    t.amplitude_multiple = Some(a.sis_multiple);
+    Ok((course, t))
+}
+
+/// How a series went: the plan and the amplitudes run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeriesOutcome {
+    /// The plan.
+    pub plan: SeriesPlan,
+    /// How many of the planned amplitudes were run.
+    pub runs: usize,
+    /// The amplitude whose run ended in a rollover, which stopped the series.
+    pub stopped_by_rollover: Option<SeriesAmplitude>,
+}
+
+/// Runs `spec`'s amplitude series in order, handing each run to `each`; a rollover ends the
+/// series (the runs above it are not made, as on a test track). Errors without a series.
+pub fn run_series(
+    spec: &ManoeuvreSpec,
+    file: &FsPath,
+    vehicle: &Vehicle,
+    mut each: impl FnMut(&SeriesAmplitude, Course, Telemetry) -> Result<()>,
+) -> Result<SeriesOutcome> {
+    let plan = series_plan(spec, file, vehicle)?
+        .ok_or_else(|| Error::input(file, "steering.series", "missing: not an amplitude series"))?;
+    let mut outcome = SeriesOutcome { plan: plan.clone(), runs: 0, stopped_by_rollover: None };
+    for a in &plan.amplitudes {
+        let (course, t) = run_amplitude(spec, file, vehicle, a)?;
+        let rolled = t.ending == "rollover";
+        outcome.runs += 1;
+        each(a, course, t)?;
+        if rolled {
+            outcome.stopped_by_rollover = Some(*a);
+            break;
+        }
+    }
+    Ok(outcome)
 }
 
 /// Where a manoeuvre file's outputs go.

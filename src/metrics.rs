@@ -1,10 +1,10 @@
 //! Metrics of one full-vehicle run (seed section 5.3: roll, roll rate, yaw rate, body and wheel
 //! acceleration PSDs; ISO 7401 step-steer response; FMVSS 126 sine-with-dwell measures) and the
-//! pass criteria of the manoeuvre file.
+//! pass criteria of the manoeuvre file, for one run or an FMVSS 126 amplitude series.
 
 use crate::comfort::{Weighting, rms, weight_frequency_domain};
 use crate::driver::SteeringRobot;
-use crate::manoeuvre::{Cone, Course, Criteria, Telemetry};
+use crate::manoeuvre::{Cone, Course, Criteria, SeriesAmplitude, SeriesOutcome, Telemetry};
 use crate::signal::welch_psd;
 use crate::sim::VehicleState;
 use crate::vehicle::Vehicle;
@@ -463,4 +463,97 @@ pub fn verdicts(criteria: &Criteria, m: &Metrics) -> Vec<Verdict> {
         pass: !m.rollover,
     });
     v
+}
+
+/// One amplitude of an FMVSS 126 series: its measures and verdicts.
+#[derive(Debug, Clone, Serialize)]
+pub struct SeriesRun {
+    /// The amplitude.
+    #[serde(flatten)]
+    pub amplitude: SeriesAmplitude,
+    /// How the run ended.
+    pub ending: String,
+    /// The run ended in a rollover.
+    pub rollover: bool,
+    /// Two wheels of one side lifted 50.8 mm or more.
+    pub two_wheel_lift: bool,
+    /// Largest two-wheel lift (m).
+    pub max_two_wheel_lift_m: f64,
+    /// Largest |roll angle| (deg).
+    pub max_abs_roll_deg: f64,
+    /// FMVSS 126 measures (`None` when the run ended before they could be taken).
+    pub fmvss126: Option<Fmvss126>,
+    /// The criteria at this amplitude.
+    pub verdicts: Vec<Verdict>,
+    /// Every criterion passed.
+    pub pass: bool,
+}
+
+impl SeriesRun {
+    /// The run at amplitude `a` with metrics `m` and their `verdicts`.
+    pub fn new(a: &SeriesAmplitude, m: &Metrics, verdicts: Vec<Verdict>) -> SeriesRun {
+        SeriesRun {
+            amplitude: *a,
+            ending: m.ending.clone(),
+            rollover: m.rollover,
+            two_wheel_lift: m.two_wheel_lift,
+            max_two_wheel_lift_m: m.max_two_wheel_lift_m,
+            max_abs_roll_deg: m.max_abs_roll_deg,
+            fmvss126: m.fmvss126,
+            pass: verdicts.iter().all(|v| v.pass),
+            verdicts,
+        }
+    }
+}
+
+/// An FMVSS 126 amplitude series: every run made, in order, and the verdict over all of them.
+#[derive(Debug, Clone, Serialize)]
+pub struct SeriesResult {
+    /// delta_0.3g (deg).
+    pub delta_0_3g_deg: f64,
+    /// Every planned amplitude.
+    pub planned: Vec<SeriesAmplitude>,
+    /// The runs made.
+    pub runs: Vec<SeriesRun>,
+    /// Why the series stopped before its last amplitude, if it did.
+    pub stopped_early: Option<String>,
+    /// The conjunction of every run's verdicts.
+    pub pass: bool,
+}
+
+impl SeriesResult {
+    /// The result of `outcome` with its `runs`.
+    pub fn new(outcome: &SeriesOutcome, runs: Vec<SeriesRun>) -> SeriesResult {
+        let planned = &outcome.plan.amplitudes;
+        let stopped_early = outcome.stopped_by_rollover.filter(|_| runs.len() < planned.len()).map(|a| {
+            let rest = &planned[runs.len()..];
+            format!(
+                "rollover at {}: {} amplitude{} not run ({} to {})",
+                a.label(),
+                rest.len(),
+                if rest.len() == 1 { "" } else { "s" },
+                rest[0].label(),
+                rest[rest.len() - 1].label()
+            )
+        });
+        SeriesResult {
+            delta_0_3g_deg: outcome.plan.delta_0_3g_deg,
+            planned: planned.clone(),
+            pass: runs.iter().all(|r| r.pass),
+            runs,
+            stopped_early,
+        }
+    }
+
+    /// Every verdict of the series, each criterion prefixed with its amplitude.
+    pub fn verdicts(&self) -> Vec<Verdict> {
+        self.runs
+            .iter()
+            .flat_map(|r| {
+                r.verdicts
+                    .iter()
+                    .map(|v| Verdict { criterion: format!("{}: {}", r.amplitude.label(), v.criterion), ..v.clone() })
+            })
+            .collect()
+    }
 }

@@ -3,7 +3,7 @@
 use crate::error::Result;
 use crate::io::write_text;
 use crate::manoeuvre::{Course, Telemetry};
-use crate::metrics::{Metrics, Verdict};
+use crate::metrics::{Metrics, SeriesResult, Verdict};
 use crate::plot::{Axes, Series, line_plot};
 use crate::sim::CORNERS;
 use std::fmt::Write as _;
@@ -142,6 +142,29 @@ pub fn write_summary(
         "pass": pass,
         "verdicts": verdicts,
         "metrics": metrics,
+    });
+    write_text(path, &serde_json::to_string_pretty(&doc).expect("JSON"))
+}
+
+/// Writes the `summary.json` of an amplitude series: the verdict over the whole series, every
+/// verdict prefixed with its amplitude, the planned amplitudes, why the series stopped early (if
+/// it did) and `series`, one entry per run with its sub-directory (`dir`), where that run's own
+/// `summary.json`, telemetry and figures are.
+pub fn write_series_summary(path: &Path, inputs: serde_json::Value, s: &SeriesResult, wall_s: f64) -> Result<()> {
+    let mut runs = serde_json::to_value(&s.runs).expect("series serialises");
+    for (value, run) in runs.as_array_mut().into_iter().flatten().zip(&s.runs) {
+        value["dir"] = serde_json::json!(run.amplitude.dir_name());
+    }
+    let doc = serde_json::json!({
+        "inputs": inputs,
+        "versions": { "ridelab": env!("CARGO_PKG_VERSION") },
+        "wall_time_s": wall_s,
+        "pass": s.pass,
+        "verdicts": s.verdicts(),
+        "delta_0_3g_deg": s.delta_0_3g_deg,
+        "planned": s.planned,
+        "stopped_early": s.stopped_early,
+        "series": runs,
     });
     write_text(path, &serde_json::to_string_pretty(&doc).expect("JSON"))
 }

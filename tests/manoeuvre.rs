@@ -1,10 +1,11 @@
 //! Manoeuvre runs of the full vehicle: course geometry from ISO 3888-1 by hand, a straight ride
 //! run (Parseval check of the PSDs), rollover handled as a result, bad manoeuvre files; ISO 7401
-//! step-response measures against an analytic second-order response and the single-track model.
+//! step-response measures against an analytic second-order response and the single-track model;
+//! the FMVSS 126 amplitude series against the amplitudes of S7.9 worked by hand.
 
 use ridelab::driver::SteeringRobot;
-use ridelab::manoeuvre::{ManoeuvreSpec, Telemetry, run};
-use ridelab::metrics::{body_point_accel_m_s2, compute, step_response, verdicts};
+use ridelab::manoeuvre::{AmplitudeSeries, ManoeuvreSpec, SteeringSpec, Telemetry, run, run_series};
+use ridelab::metrics::{SeriesResult, SeriesRun, body_point_accel_m_s2, compute, step_response, verdicts};
 use ridelab::sim::VehicleState;
 use ridelab::vehicle::Vehicle;
 use std::path::Path;
@@ -213,12 +214,34 @@ fn fishhook_at_50_mph_completes_and_reports_roll_and_wheel_lift() {
     assert!(verdicts.iter().any(|v| v.criterion.starts_with("two-wheel lift")));
 }
 
+/// A scratch directory for this test binary.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("ridelab-man-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn ridelab(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_ridelab")).args(args).output().unwrap()
+}
+
 #[test]
 fn sine_with_dwell_computes_the_fmvss126_criteria() {
-    let file = Path::new("manoeuvres/sine-with-dwell.toml");
-    let spec = ManoeuvreSpec::load(file).unwrap();
+    // A single-amplitude file (the shipped one without its series, at 3.5 x delta_0.3g).
+    let dir = scratch("swd-single");
+    let sis = std::fs::canonicalize("manoeuvres/sis.toml").unwrap();
+    let text = std::fs::read_to_string("manoeuvres/sine-with-dwell.toml").unwrap();
+    let series_line = text.lines().find(|l| l.starts_with("series = ")).unwrap();
+    let text = text.replace(series_line, "").replace(
+        "amplitude = { sis_file = \"sis.toml\", max_deg = 300.0 }",
+        &format!("amplitude = {{ sis_multiple = 3.5, sis_file = {:?}, max_deg = 300.0 }}", sis.display().to_string()),
+    );
+    let file = dir.join("single.toml");
+    std::fs::write(&file, text).unwrap();
+    let spec = ManoeuvreSpec::load(&file).unwrap();
+    assert!(spec.series().is_none());
     let v = van();
-    let (course, t) = run(&spec, file, &v).unwrap();
+    let (course, t) = run(&spec, &file, &v).unwrap();
     let m = compute(&v, &course, &t);
     let f = m.fmvss126.expect("criteria computed");
     assert!(f.peak_yaw_rate_deg_s > 5.0);
@@ -385,5 +408,199 @@ fn step_steer_response_times_are_plausible_and_the_gain_is_near_the_single_track
     let v = verdicts(&spec.criteria, &m);
     for c in ["yaw rate response time (s)", "a_y response time (s)", "yaw rate overshoot"] {
         assert!(v.iter().any(|x| x.criterion == c && x.pass), "{c}: {v:?}");
+    }
+}
+
+#[test]
+fn fmvss126_series_amplitudes_follow_s7_9() {
+    // S7.9.3-S7.9.4: from 1.5 A in steps of 0.5 A to the larger of 6.5 A and 270 deg, the last
+    // run at that amplitude; 300 deg at most.
+    let s =
+        AmplitudeSeries { from_sis_multiple: 1.5, step_sis_multiple: 0.5, to_sis_multiple: 6.5, min_last_deg: 270.0 };
+    let deg = |d: f64| -> Vec<f64> { s.amplitudes(d, Some(300.0)).iter().map(|a| a.amplitude_deg).collect() };
+    let same = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
+    // A = 20 deg: 6.5 A = 130 < 270, steps of 10 deg from 30 reach 270 exactly (13.5 A): 25 runs.
+    let by_hand: Vec<f64> = (3..=27).map(|k| 10.0 * k as f64).collect();
+    assert!(same(&deg(20.0), &by_hand), "{:?}", deg(20.0));
+    // A = 20.5 deg: 13 A = 266.5 deg, then the final 270 deg (not a whole step): 25 runs.
+    let mut by_hand: Vec<f64> = (0..24).map(|i| (1.5 + 0.5 * i as f64) * 20.5).collect();
+    by_hand.push(270.0);
+    assert!(same(&deg(20.5), &by_hand), "{:?}", deg(20.5));
+    // A = 48 deg: 6.5 A = 312 deg > 300: 72, 96, ..., 288 (6 A), then 300 deg.
+    let mut by_hand: Vec<f64> = (3..=12).map(|k| 24.0 * k as f64).collect();
+    by_hand.push(300.0);
+    assert!(same(&deg(48.0), &by_hand), "{:?}", deg(48.0));
+    let a = s.amplitudes(48.0, Some(300.0));
+    assert!((a[10].sis_multiple - 6.25).abs() < 1e-12 && a[10].index == 11);
+    // A = 50 deg: 6 A = 300 deg is the cap and the last run, not repeated.
+    assert!(same(&deg(50.0), &(3..=12).map(|k| 25.0 * k as f64).collect::<Vec<_>>()), "{:?}", deg(50.0));
+    assert_eq!(a[0].label(), "1.5 x (72.0 deg)");
+    assert_eq!(a[10].label(), "6.25 x (300.0 deg)");
+}
+
+/// Runs `spec`'s series from the shipped file's directory, judging each run.
+fn series_result(spec: &ManoeuvreSpec, v: &Vehicle) -> (SeriesResult, Vec<f64>) {
+    let file = Path::new("manoeuvres/sine-with-dwell.toml");
+    let mut runs = Vec::new();
+    let mut order = Vec::new();
+    let outcome = run_series(spec, file, v, |a, course, t| {
+        assert_eq!(t.amplitude_multiple, Some(a.sis_multiple));
+        assert!((t.amplitude_rad.unwrap().to_degrees() - a.amplitude_deg).abs() < 1e-9);
+        let m = compute(v, &course, &t);
+        order.push(a.amplitude_deg);
+        runs.push(SeriesRun::new(a, &m, verdicts(&spec.criteria, &m)));
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(outcome.runs, runs.len());
+    (SeriesResult::new(&outcome, runs), order)
+}
+
+#[test]
+fn the_sine_with_dwell_series_runs_the_standards_amplitudes_in_order_and_judges_each() {
+    let file = Path::new("manoeuvres/sine-with-dwell.toml");
+    let spec = ManoeuvreSpec::load(file).unwrap();
+    let v = van();
+    let (result, order) = series_result(&spec, &v);
+    let d = result.delta_0_3g_deg;
+    // By hand: for 20 < A < 20.77 deg, 13 A < 270 deg < 13.5 A, so the series is 1.5 A, 2 A, ...,
+    // 13 A, then 270 deg: 25 amplitudes.
+    assert!(d > 20.0 && d < 20.77, "delta_0.3g {d}");
+    let mut by_hand: Vec<f64> = (0..24).map(|i| (1.5 + 0.5 * i as f64) * d).collect();
+    by_hand.push(270.0);
+    let planned: Vec<f64> = result.planned.iter().map(|a| a.amplitude_deg).collect();
+    assert_eq!(planned.len(), 25);
+    assert!(planned.iter().zip(&by_hand).all(|(a, b)| (a - b).abs() < 1e-9), "{planned:?}");
+    // Run in order, from the first; the series stops only at a rollover.
+    assert!(!order.is_empty() && order.iter().zip(&by_hand).all(|(a, b)| (a - b).abs() < 1e-9), "{order:?}");
+    for r in &result.runs {
+        let f = r.fmvss126;
+        eprintln!(
+            "{}: {} ratio 1.00 s {:?}, 1.75 s {:?}, lateral {:?} m, lift {:.4} m, pass {}",
+            r.amplitude.label(),
+            r.ending,
+            f.map(|f| f.yaw_rate_ratio_1_00_s),
+            f.map(|f| f.yaw_rate_ratio_1_75_s),
+            f.map(|f| f.lateral_displacement_1_07_s_m),
+            r.max_two_wheel_lift_m,
+            r.pass
+        );
+        assert!(r.verdicts.iter().any(|v| v.criterion == "no rollover"));
+        if r.rollover {
+            assert!(!r.pass && r.verdicts.iter().any(|v| v.criterion == "no rollover" && !v.pass));
+        } else {
+            // Every completed run has its FMVSS 126 measures; responsiveness from 5 A.
+            let f = r.fmvss126.expect("measures");
+            assert_eq!(f.responsiveness_applies, r.amplitude.sis_multiple >= 5.0);
+            let n = r.verdicts.iter().filter(|v| v.criterion.starts_with("FMVSS 126")).count();
+            assert_eq!(n, if f.responsiveness_applies { 3 } else { 2 });
+        }
+    }
+    let last = result.runs.last().unwrap();
+    assert_eq!(result.runs.len() < 25, last.rollover, "the series stops early exactly at a rollover");
+    assert!(result.runs[..result.runs.len() - 1].iter().all(|r| !r.rollover));
+    if last.rollover {
+        let why = result.stopped_early.as_deref().unwrap();
+        assert!(why.contains("rollover at") && why.contains(&last.amplitude.label()), "{why}");
+    }
+    // The verdict is the conjunction over the series.
+    assert_eq!(result.pass, result.runs.iter().all(|r| r.pass));
+    assert_eq!(result.verdicts().len(), result.runs.iter().map(|r| r.verdicts.len()).sum::<usize>());
+    // A shortened series below the first rollover: every run passes, so does the series.
+    let mut short = spec.clone();
+    if let Some(SteeringSpec::SineWithDwell { series: Some(s), .. }) = &mut short.steering {
+        *s = AmplitudeSeries {
+            from_sis_multiple: 1.5,
+            step_sis_multiple: 0.75,
+            to_sis_multiple: 3.0,
+            min_last_deg: 0.0,
+        };
+    }
+    let (short, order) = series_result(&short, &v);
+    assert!(order.len() == 3 && (order[1] - 2.25 * d).abs() < 1e-9 && (order[2] - 3.0 * d).abs() < 1e-9, "{order:?}");
+    assert!(short.pass && short.stopped_early.is_none() && short.runs.iter().all(|r| r.pass));
+}
+
+#[test]
+fn run_and_check_report_the_series_per_amplitude() {
+    let dir = scratch("series-cli");
+    let out = dir.join("out");
+    let o = ridelab(&["run", "manoeuvres/sine-with-dwell.toml", "--out", out.to_str().unwrap(), "--no-recording"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("series of 25 amplitudes") && stdout.contains("1.5 x ("), "{stdout}");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let series = j["series"].as_array().unwrap();
+    assert!(!series.is_empty() && j["planned"].as_array().unwrap().len() == 25);
+    let d = j["delta_0_3g_deg"].as_f64().unwrap();
+    for (i, r) in series.iter().enumerate() {
+        let k = r["sis_multiple"].as_f64().unwrap();
+        assert!(
+            (k - (1.5 + 0.5 * i as f64)).abs() < 1e-9 && (r["amplitude_deg"].as_f64().unwrap() - k * d).abs() < 1e-9
+        );
+        assert!(r["rollover"].is_boolean() && r["pass"].is_boolean());
+        let sub = out.join(r["dir"].as_str().unwrap());
+        assert!(sub.join("telemetry.csv").exists() && sub.join("summary.json").exists(), "{}", sub.display());
+    }
+    let all_pass = series.iter().all(|r| r["pass"] == true);
+    assert_eq!(j["pass"], all_pass);
+    assert_eq!(j["stopped_early"].is_string(), series.len() < 25);
+    // check: one row per amplitude criterion, a JUnit testcase per amplitude (skipped when the
+    // series stopped before it).
+    let junit = dir.join("report.xml");
+    let o = ridelab(&["check", "manoeuvres/sine-with-dwell.toml", "--junit", junit.to_str().unwrap()]);
+    assert_eq!(o.status.success(), all_pass);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("1.5 x (") && stdout.contains(": FMVSS 126 yaw ratio 1.00 s"), "{stdout}");
+    let xml = std::fs::read_to_string(&junit).unwrap();
+    assert_eq!(xml.matches("<testcase").count(), 25, "{xml}");
+    assert_eq!(xml.matches("<skipped").count(), 25 - series.len());
+    assert_eq!(xml.matches("<failure").count(), series.iter().filter(|r| r["pass"] == false).count());
+}
+
+#[test]
+fn bad_series_and_step_criteria_name_the_file_and_key() {
+    let dir = scratch("bad-series");
+    let swd = std::fs::read_to_string("manoeuvres/sine-with-dwell.toml").unwrap();
+    let step = std::fs::read_to_string("manoeuvres/step-steer.toml").unwrap();
+    let ride = std::fs::read_to_string("manoeuvres/ride.toml").unwrap();
+    for (name, text, from, to, key) in [
+        ("step0.toml", &swd, "step_sis_multiple = 0.5", "step_sis_multiple = 0.0", "steering.series.step_sis_multiple"),
+        (
+            "stepneg.toml",
+            &swd,
+            "step_sis_multiple = 0.5",
+            "step_sis_multiple = -0.5",
+            "steering.series.step_sis_multiple",
+        ),
+        ("backwards.toml", &swd, "to_sis_multiple = 6.5", "to_sis_multiple = 1.0", "steering.series.to_sis_multiple"),
+        ("both.toml", &swd, "{ sis_file", "{ sis_multiple = 2.0, sis_file", "steering.amplitude"),
+        ("unknown.toml", &swd, "min_last_deg", "min_lst_deg", "min_lst_deg"),
+        (
+            "negative.toml",
+            &step,
+            "max_yaw_rate_overshoot = 0.25",
+            "max_yaw_rate_overshoot = -1.0",
+            "criteria.max_yaw_rate_overshoot",
+        ),
+        (
+            "notstep.toml",
+            &ride,
+            "no_two_wheel_lift = true",
+            "no_two_wheel_lift = true\nmax_yaw_rate_response_time_s = 0.3",
+            "criteria.max_yaw_rate_response_time_s",
+        ),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let p = dir.join(name);
+        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+        for cmd in ["run", "check"] {
+            let o = ridelab(&[cmd, p.to_str().unwrap()]);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(!o.status.success() && !err.contains("panicked"), "{err}");
+            assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+            assert!(err.contains(name) && err.contains(key), "`{name}`, `{key}` missing from {err}");
+        }
     }
 }

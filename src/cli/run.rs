@@ -1,11 +1,11 @@
-//! `ridelab run`: one manoeuvre with the full vehicle.
+//! `ridelab run`: one manoeuvre with the full vehicle, or every amplitude of an FMVSS 126 series.
 
 use ridelab::Result;
 use ridelab::curves::CurvesFile;
 use ridelab::manoeuvre::ManoeuvreSpec;
-use ridelab::metrics::{Metrics, StepResponse, Verdict};
+use ridelab::metrics::{Metrics, SeriesResult, SeriesRun, StepResponse, Verdict};
 use ridelab::vehicle::Vehicle;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `ridelab run`.
 #[derive(Debug, clap::Args)]
@@ -40,6 +40,9 @@ pub fn run(a: Args) -> Result<()> {
         return Err(ridelab::Error::input("--telemetry-rate-hz", "telemetry_rate_hz", "must lie in (0, 1000]"));
     }
     let out = a.out.clone().unwrap_or_else(|| ridelab::manoeuvre::default_out(&a.manoeuvre));
+    if spec.series().is_some() {
+        return run_series(&a, &spec, &vehicle, &out, started);
+    }
     let (course, telemetry) = ridelab::manoeuvre::run(&spec, &a.manoeuvre, &vehicle)?;
     let metrics = ridelab::metrics::compute(&vehicle, &course, &telemetry);
     let verdicts = ridelab::metrics::verdicts(&spec.criteria, &metrics);
@@ -121,4 +124,90 @@ fn print_verdicts(verdicts: &[Verdict]) {
             if v.pass { "pass" } else { "FAIL" }
         );
     }
+}
+
+/// An FMVSS 126 amplitude series: every amplitude in order, each run's outputs (summary.json,
+/// telemetry.csv, figures) in its sub-directory `NN_<amplitude>deg/`, every run in the one
+/// recording.rrd under `<manoeuvre>/NN_<amplitude>deg/`, and the series' summary.json on top.
+fn run_series(
+    a: &Args,
+    spec: &ManoeuvreSpec,
+    vehicle: &Vehicle,
+    out: &Path,
+    started: std::time::Instant,
+) -> Result<()> {
+    let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+    let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
+    let rec = if a.no_recording {
+        None
+    } else {
+        Some(ridelab::recording::Recording::create(&out.join("recording.rrd"), "ridelab run")?)
+    };
+    let inputs = serde_json::json!({
+        "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
+    });
+    let mut runs = Vec::new();
+    let outcome = ridelab::manoeuvre::run_series(spec, &a.manoeuvre, vehicle, |amp, course, telemetry| {
+        let run_started = std::time::Instant::now();
+        let dir = out.join(amp.dir_name());
+        let metrics = ridelab::metrics::compute(vehicle, &course, &telemetry);
+        let verdicts = ridelab::metrics::verdicts(&spec.criteria, &metrics);
+        let every = (1.0 / (a.telemetry_rate_hz * telemetry.dt_s)).round().max(1.0) as usize;
+        ridelab::output::write_telemetry(&dir.join("telemetry.csv"), &telemetry, every)?;
+        ridelab::output::write_figures(&dir, &course, &telemetry, &metrics)?;
+        if let Some(rec) = &rec {
+            let prefix = format!("{name}/{}", amp.dir_name());
+            rec.log_run(&prefix, vehicle, &road, (&course, &telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
+        }
+        let mut one = inputs.clone();
+        one["amplitude"] = serde_json::json!(amp);
+        let wall = run_started.elapsed().as_secs_f64();
+        ridelab::output::write_summary(&dir.join("summary.json"), one, &metrics, &verdicts, wall)?;
+        runs.push(SeriesRun::new(amp, &metrics, verdicts));
+        Ok(())
+    })?;
+    if let Some(rec) = rec {
+        rec.finish()?;
+    }
+    let series = SeriesResult::new(&outcome, runs);
+    let wall = started.elapsed().as_secs_f64();
+    ridelab::output::write_series_summary(&out.join("summary.json"), inputs, &series, wall)?;
+    println!(
+        "{} ({}): series of {} amplitudes, delta_0.3g = {:.2} deg",
+        spec.name,
+        a.manoeuvre.display(),
+        series.planned.len(),
+        series.delta_0_3g_deg
+    );
+    print_series(&series);
+    println!("wrote {} (one sub-directory per amplitude)", out.display());
+    Ok(())
+}
+
+/// One row per amplitude: ending, the FMVSS 126 measures, two-wheel lift, and the verdict with
+/// the criteria that failed.
+fn print_series(s: &SeriesResult) {
+    println!(
+        "  {:<20} {:<11} {:>10} {:>10} {:>13} {:>10}  result",
+        "amplitude", "ending", "ratio 1.00", "ratio 1.75", "lat. 1.07 (m)", "lift (m)"
+    );
+    for r in &s.runs {
+        let f = r.fmvss126.as_ref();
+        let num = |x: Option<f64>| x.map_or_else(|| "-".to_string(), |x| format!("{x:.3}"));
+        let failed: Vec<&str> = r.verdicts.iter().filter(|v| !v.pass).map(|v| v.criterion.as_str()).collect();
+        println!(
+            "  {:<20} {:<11} {:>10} {:>10} {:>13} {:>10.4}  {}",
+            r.amplitude.label(),
+            r.ending,
+            num(f.map(|f| f.yaw_rate_ratio_1_00_s)),
+            num(f.map(|f| f.yaw_rate_ratio_1_75_s)),
+            num(f.map(|f| f.lateral_displacement_1_07_s_m)),
+            r.max_two_wheel_lift_m,
+            if r.pass { "pass".to_string() } else { format!("FAIL ({})", failed.join(", ")) }
+        );
+    }
+    if let Some(why) = &s.stopped_early {
+        println!("series stopped early: {why}");
+    }
+    println!("series {}", if s.pass { "pass" } else { "FAIL" });
 }
