@@ -3,6 +3,7 @@
 
 use crate::error::Result;
 use crate::linear::{RideModel, SingleTrack, ride_model};
+use crate::metrics::{SteadyStateHandling, SteadyTurn};
 use crate::road::RoadSurface;
 use crate::sim::{Inputs, SimOptions, Simulation, StartPose};
 use crate::structure::Structure;
@@ -45,61 +46,6 @@ pub struct Inspection {
     /// Steady-state cornering measured on the rapier model (ISO 4138 constant steering-wheel
     /// angle method).
     pub steady_state: SteadyStateHandling,
-}
-
-/// One steady turn of the rapier model: means over its settled second half.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct SteadyTurn {
-    /// Speed (m/s).
-    pub speed_m_s: f64,
-    /// Lateral acceleration `V r` (m/s^2), horizontal.
-    pub lateral_accel_m_s2: f64,
-    /// Yaw rate (rad/s).
-    pub yaw_rate_rad_s: f64,
-    /// Roll angle (rad).
-    pub roll_rad: f64,
-    /// Mean road-wheel steer angle, handwheel / steering ratio (rad).
-    pub steer_rad: f64,
-}
-
-/// Understeer and roll gradients from steady turns (ISO 4138): least-squares slopes of
-/// `delta - L / R` (with `1 / R = r / V`, the path curvature actually driven) and of the roll angle
-/// against lateral acceleration.
-#[derive(Debug, Clone, Serialize)]
-pub struct SteadyStateHandling {
-    /// How the turns were run.
-    pub method: String,
-    /// The turns.
-    pub turns: Vec<SteadyTurn>,
-    /// Understeer gradient (deg of road-wheel steer per g).
-    pub understeer_gradient_deg_per_g: f64,
-    /// Roll gradient (deg per g).
-    pub roll_gradient_deg_per_g: f64,
-}
-
-/// Least-squares slope of `y` on `x`.
-pub fn slope(x: &[f64], y: &[f64]) -> f64 {
-    let n = x.len() as f64;
-    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
-    sxy / sxx
-}
-
-impl SteadyStateHandling {
-    /// The gradients of `turns` (at least two, at different lateral accelerations).
-    pub fn from_turns(method: String, wheelbase_m: f64, turns: Vec<SteadyTurn>) -> SteadyStateHandling {
-        let ay: Vec<f64> = turns.iter().map(|t| t.lateral_accel_m_s2 / GRAVITY_M_S2).collect();
-        let excess: Vec<f64> =
-            turns.iter().map(|t| (t.steer_rad - wheelbase_m * t.yaw_rate_rad_s / t.speed_m_s).to_degrees()).collect();
-        let roll: Vec<f64> = turns.iter().map(|t| t.roll_rad.to_degrees()).collect();
-        SteadyStateHandling {
-            method,
-            understeer_gradient_deg_per_g: slope(&ay, &excess),
-            roll_gradient_deg_per_g: slope(&ay, &roll),
-            turns,
-        }
-    }
 }
 
 /// A steady left turn of the rapier model at `speed_m_s` with the handwheel held at

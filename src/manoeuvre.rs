@@ -9,7 +9,7 @@
 //! long, 1.3 b + 0.25 wide, aligned with section 1; then a 15 m exit. Cones stand on both lane
 //! edges at the start, middle and end of sections 1, 3 and 5.
 
-use crate::driver::{LateralPath, Path, PurePursuit, RobotState, SpeedController, SteeringRobot};
+use crate::driver::{CirclePath, LateralPath, Path, PurePursuit, RobotState, SpeedController, SteeringRobot};
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::road::{Disturbance, Profile, RoadSurface, Spectrum};
 use crate::sim::{Inputs, SimOptions, Simulation, StartPose, VehicleState};
@@ -33,6 +33,12 @@ pub enum CourseSpec {
     },
     /// A straight run along y = 0 (ride tests).
     Straight,
+    /// ISO 4138 constant radius: a left-hand circle of `radius_m` centred on the road's middle;
+    /// the run starts on it, heading +x.
+    ConstantRadius {
+        /// Path radius (m).
+        radius_m: f64,
+    },
 }
 
 /// A rough section of the road.
@@ -85,6 +91,22 @@ pub struct SpeedSpec {
     /// Release the throttle (coast) once the CoG passes this distance (m), e.g. the entry of
     /// ISO 3888-2.
     pub coast_from_m: Option<f64>,
+    /// Raise the target speed from `target_kmh` at this rate (km/h per s), e.g. for the ISO 4138
+    /// constant-radius test; absent: constant.
+    pub ramp_kmh_per_s: Option<f64>,
+    /// Highest target of the ramp (km/h).
+    pub ramp_to_kmh: Option<f64>,
+}
+
+impl SpeedSpec {
+    /// Target speed (m/s) at time `t_s`.
+    pub fn target_m_s(&self, t_s: f64) -> f64 {
+        let kmh = match (self.ramp_kmh_per_s, self.ramp_to_kmh) {
+            (Some(rate), top) => (self.target_kmh + rate * t_s).min(top.unwrap_or(f64::INFINITY)),
+            (None, _) => self.target_kmh,
+        };
+        kmh / 3.6
+    }
 }
 
 /// An open-loop steering input (angles in degrees of handwheel).
@@ -271,6 +293,12 @@ pub struct Criteria {
     pub max_yaw_rate_peak_response_time_s: Option<f64>,
     /// ISO 7401: largest yaw-rate overshoot, peak / steady - 1.
     pub max_yaw_rate_overshoot: Option<f64>,
+    /// ISO 4138 (constant radius only): least understeer gradient (deg/g).
+    pub min_understeer_gradient_deg_per_g: Option<f64>,
+    /// ISO 4138: largest understeer gradient (deg/g).
+    pub max_understeer_gradient_deg_per_g: Option<f64>,
+    /// ISO 4138: largest roll gradient (deg/g).
+    pub max_roll_gradient_deg_per_g: Option<f64>,
 }
 
 impl Criteria {
@@ -319,13 +347,18 @@ pub struct Cone {
     pub section: u8,
 }
 
-/// The course built for one vehicle: path and cones.
+/// Start of the lane-change and straight courses: CoG at x = 8 m on y = 0.
+const START_M: [f64; 2] = [8.0, 0.0];
+
+/// The course built for one vehicle: path, cones and start.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Course {
     /// Reference path for the driver.
     pub path: Path,
     /// Cones.
     pub cones: Vec<Cone>,
+    /// Where the run starts: CoG position (m), heading +x.
+    pub start_m: [f64; 2],
 }
 
 impl ManoeuvreSpec {
@@ -362,6 +395,46 @@ impl ManoeuvreSpec {
                 check_range(f, "course.entry_x_m", entry_x_m, 10.0, self.road.length_m - 70.0)?;
             }
             CourseSpec::Straight => {}
+            CourseSpec::ConstantRadius { radius_m } => {
+                check_range(f, "course.radius_m", radius_m, 10.0, 1000.0)?;
+                let need = 2.0 * radius_m + 20.0;
+                for (key, v) in [("road.length_m", self.road.length_m), ("road.width_m", self.road.width_m)] {
+                    if v < need {
+                        return Err(Error::input(
+                            f,
+                            key,
+                            format!("{v} m cannot hold the {radius_m} m circle with 10 m to spare (need {need} m)"),
+                        ));
+                    }
+                }
+            }
+        }
+        if let Some(rate) = self.speed.ramp_kmh_per_s {
+            check_range(f, "speed.ramp_kmh_per_s", rate, 0.0, 36.0)?;
+        }
+        if let Some(top) = self.speed.ramp_to_kmh {
+            check_range(f, "speed.ramp_to_kmh", top, self.speed.target_kmh, 250.0)?;
+            if self.speed.ramp_kmh_per_s.is_none() {
+                return Err(Error::input(f, "speed.ramp_to_kmh", "needs `ramp_kmh_per_s`"));
+            }
+        }
+        let is_circle = matches!(self.course, CourseSpec::ConstantRadius { .. });
+        for (key, limit) in [
+            ("min_understeer_gradient_deg_per_g", self.criteria.min_understeer_gradient_deg_per_g),
+            ("max_understeer_gradient_deg_per_g", self.criteria.max_understeer_gradient_deg_per_g),
+            ("max_roll_gradient_deg_per_g", self.criteria.max_roll_gradient_deg_per_g),
+        ] {
+            if let Some(limit) = limit {
+                let key = format!("criteria.{key}");
+                check_range(f, &key, limit, -100.0, 100.0)?;
+                if !is_circle {
+                    return Err(Error::input(
+                        f,
+                        key,
+                        "an ISO 4138 criterion needs `course.type = \"constant_radius\"`",
+                    ));
+                }
+            }
         }
         let is_step = matches!(self.steering, Some(SteeringSpec::Step { .. }));
         for (key, limit) in self.criteria.step_response_limits() {
@@ -423,7 +496,16 @@ impl ManoeuvreSpec {
             CourseSpec::Straight => Ok(Course {
                 path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: vec![0.0; n] }),
                 cones: vec![],
+                start_m: START_M,
             }),
+            CourseSpec::ConstantRadius { radius_m } => {
+                let centre_m = [0.5 * self.road.length_m, 0.0];
+                Ok(Course {
+                    path: Path::Circle(CirclePath { centre_m, radius_m }),
+                    cones: vec![],
+                    start_m: [centre_m[0], -radius_m],
+                })
+            }
             CourseSpec::Iso3888_2 { entry_x_m: x0 } => {
                 // ISO 3888-2: 12 m at 1.1 b + 0.25; 13.5 m gap; 11 m at b + 1, its right edge 1 m
                 // left of section 1's left edge; 12.5 m gap; 12 m exit 3 m wide whose right edge
@@ -462,7 +544,7 @@ impl ManoeuvreSpec {
                         y3 * blend(x, x0 + 11.0, x0 + 30.0) + (y5 - y3) * blend(x, x0 + 32.5, x0 + 53.0)
                     })
                     .collect();
-                Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones })
+                Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones, start_m: START_M })
             }
             CourseSpec::Iso3888_1 { entry_x_m: x0 } => {
                 let b = width_m;
@@ -508,7 +590,7 @@ impl ManoeuvreSpec {
                         offset * (blend(x, x0 + 10.0, x0 + 50.0) - blend(x, x0 + 65.0, x0 + 100.0))
                     })
                     .collect();
-                Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones })
+                Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones, start_m: START_M })
             }
         }
     }
@@ -575,7 +657,8 @@ pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Co
     let track = 0.5 * (vehicle.front.track_m + vehicle.rear.track_m);
     let road = spec.road_surface(track);
     let v_target = spec.speed.target_kmh / 3.6;
-    let start = StartPose { x_m: 8.0, y_m: 0.0, yaw_rad: 0.0, speed_m_s: v_target };
+    let [x_start, y_start] = course.start_m;
+    let start = StartPose { x_m: x_start, y_m: y_start, yaw_rad: 0.0, speed_m_s: v_target };
     let options = SimOptions::default();
     let mut sim = Simulation::new(vehicle, road, start, options)?;
     let ratio = vehicle.full()?.steering_ratio;
@@ -622,7 +705,7 @@ pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Co
         } else if coasting {
             (0.0, 0.0)
         } else {
-            speed.update(v_target, v, options.dt_s)
+            speed.update(spec.speed.target_m_s(s.t_s), v, options.dt_s)
         };
         let handwheel = match &robot {
             Some(r) => r.handwheel_rad(s.t_s, s.angular_velocity_body_rad_s[0], &mut robot_state),

@@ -604,3 +604,66 @@ fn bad_series_and_step_criteria_name_the_file_and_key() {
         }
     }
 }
+
+#[test]
+fn constant_radius_gradients_agree_with_inspect_within_10_percent() {
+    // ISO 4138 names two equivalent ways to the steady-state gradients: the constant-radius run
+    // (driver on a 40 m circle, speed rising slowly) and `ridelab inspect`'s constant
+    // steering-wheel angle turns at stepped speeds. On the same vehicle they must agree.
+    let v = van();
+    let file = Path::new("manoeuvres/constant-radius.toml");
+    let spec = ManoeuvreSpec::load(file).unwrap();
+    let (course, t) = run(&spec, file, &v).unwrap();
+    let m = compute(&v, &course, &t);
+    let cr = m.constant_radius.as_ref().expect("a constant-radius run reports its gradients");
+    assert!(cr.turns.len() >= 40, "{} quasi-steady windows", cr.turns.len());
+    let inspection = ridelab::inspect::inspect(&v).unwrap();
+    let cs = &inspection.steady_state;
+    for (name, a, b) in [
+        ("understeer gradient", cr.understeer_gradient_deg_per_g, cs.understeer_gradient_deg_per_g),
+        ("roll gradient", cr.roll_gradient_deg_per_g, cs.roll_gradient_deg_per_g),
+    ] {
+        eprintln!("{name}: constant radius {a:.3} deg/g, constant steer (inspect) {b:.3} deg/g");
+        assert!((a / b - 1.0).abs() < 0.10, "{name}: constant radius {a:.3} vs inspect {b:.3} deg/g");
+    }
+    // The van understeers (a little: the linear tyre has K_y proportional to load, so the
+    // single-track model gives 0; the rest is roll camber and load transfer) and rolls about
+    // 5 deg/g; the shipped criteria pass.
+    assert!(cr.understeer_gradient_deg_per_g > 0.1 && cr.understeer_gradient_deg_per_g < 1.0);
+    assert!(cr.roll_gradient_deg_per_g > 4.0 && cr.roll_gradient_deg_per_g < 6.5);
+    assert!(verdicts(&spec.criteria, &m).iter().all(|v| v.pass));
+    // The driver holds the circle once turned in: the radius driven stays within 2.5 % of 40 m.
+    for w in &cr.turns {
+        let r = w.speed_m_s / w.yaw_rate_rad_s;
+        assert!((r / 40.0 - 1.0).abs() < 0.025, "radius driven {r:.2} m at {:.2} m/s", w.speed_m_s);
+    }
+}
+
+#[test]
+fn bad_constant_radius_files_name_the_file_and_key() {
+    let dir = scratch("bad-circle");
+    let cr = std::fs::read_to_string("manoeuvres/constant-radius.toml").unwrap();
+    let ride = std::fs::read_to_string("manoeuvres/ride.toml").unwrap();
+    for (name, text, from, to, key) in [
+        ("small_road.toml", &cr, "width_m = 110.0", "width_m = 60.0", "road.width_m"),
+        ("radius.toml", &cr, "radius_m = 40.0", "radius_m = 2.0", "course.radius_m"),
+        ("ramp.toml", &cr, "ramp_kmh_per_s = 0.4", "ramp_kmh_per_s = -0.4", "speed.ramp_kmh_per_s"),
+        ("ramp_to.toml", &cr, "ramp_to_kmh = 47.0", "ramp_to_kmh = 5.0", "speed.ramp_to_kmh"),
+        (
+            "not_circle.toml",
+            &ride,
+            "no_two_wheel_lift = true",
+            "no_two_wheel_lift = true\nmax_roll_gradient_deg_per_g = 6.0",
+            "criteria.max_roll_gradient_deg_per_g",
+        ),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let p = dir.join(name);
+        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+        let o = ridelab(&["run", p.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && !err.contains("panicked"), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(name) && err.contains(key), "`{name}`, `{key}` missing from {err}");
+    }
+}
