@@ -541,7 +541,7 @@ impl ManoeuvreSpec {
                 let y = (0..n)
                     .map(|i| {
                         let x = i as f64 * dx;
-                        y3 * blend(x, x0 + 11.0, x0 + 30.0) + (y5 - y3) * blend(x, x0 + 32.5, x0 + 53.0)
+                        y3 * blend(x, x0 + 10.0, x0 + 27.0) + (y5 - y3) * blend(x, x0 + 34.0, x0 + 51.0)
                     })
                     .collect();
                 Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones, start_m: START_M })
