@@ -251,19 +251,23 @@ fn integrate<const N: usize, const B: usize, O, S: Batch<N, B, O>>(
             }
         }
         Integrator::AdamsBashforth4 => {
-            // Derivatives of the three previous steps, newest first.
+            // Derivatives of the three previous steps, newest first; the first three steps by
+            // RK4 build that history.
             let mut f = [[[0.0; N]; B]; 3];
-            let h = dt / 24.0;
-            for i in 0..steps {
+            let start = steps.min(3);
+            for i in 0..start {
                 let (f0, o) = sys.derivative(2 * i, y);
                 sample(i, y, &f0, &o);
-                if i < 3 {
-                    rk4_step(y, &f0, 2 * i, dt, sys);
-                } else {
-                    for b in 0..B {
-                        for k in 0..N {
-                            y[b][k] += h * (55.0 * f0[b][k] - 59.0 * f[0][b][k] + 37.0 * f[1][b][k] - 9.0 * f[2][b][k]);
-                        }
+                rk4_step(y, &f0, 2 * i, dt, sys);
+                f = [f0, f[0], f[1]];
+            }
+            let h = dt / 24.0;
+            for i in start..steps {
+                let (f0, o) = sys.derivative(2 * i, y);
+                sample(i, y, &f0, &o);
+                for b in 0..B {
+                    for k in 0..N {
+                        y[b][k] += h * (55.0 * f0[b][k] - 59.0 * f[0][b][k] + 37.0 * f[1][b][k] - 9.0 * f[2][b][k]);
                     }
                 }
                 f = [f0, f[0], f[1]];
