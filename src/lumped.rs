@@ -276,6 +276,48 @@ fn integrate<const N: usize, const B: usize, O, S: Batch<N, B, O>>(
     }
 }
 
+/// A lumped ride model with `W` wheels (the quarter car 1, the half car 2): what the objective
+/// and the tests need of either, so the run, the batching and the output handling exist once.
+pub trait LumpedModel<const W: usize>: Sized {
+    /// The model of `axle` of `vehicle` with its base curves.
+    fn from_vehicle(vehicle: &Vehicle, axle: AxlePosition) -> Self;
+
+    /// The same model with other scales (eq 15).
+    fn with_scales(&self, scales: Scales) -> Self;
+
+    /// Runs `B` models over the same road in lockstep from static equilibrium, handing `sink`
+    /// the samples of every step (step index, then one sample per model) instead of storing
+    /// them; each model's samples equal its single run's bit for bit.
+    fn run_batch<const B: usize>(
+        models: [&Self; B],
+        road: &RoadInput,
+        integrator: Integrator,
+        sink: impl FnMut(usize, &[RideSample<W>; B]),
+    );
+
+    /// Runs `B` models over the same road in lockstep and keeps every output history.
+    fn simulate_batch<const B: usize>(
+        models: [&Self; B],
+        road: &RoadInput,
+        integrator: Integrator,
+    ) -> [RideResponse; B] {
+        let mut out: [RideResponse; B] =
+            std::array::from_fn(|_| RideResponse::with_capacity::<W>(road.dt_s, road.steps));
+        Self::run_batch(models, road, integrator, |_, s| {
+            for b in 0..B {
+                out[b].push(&s[b]);
+            }
+        });
+        out
+    }
+
+    /// Runs the model over `road` (the quarter car on the left track, the half car on both).
+    fn simulate(&self, road: &RoadInput, integrator: Integrator) -> RideResponse {
+        let [r] = Self::simulate_batch([self], road, integrator);
+        r
+    }
+}
+
 /// Quarter cars over one road, as a [`Batch`].
 struct QuarterBatch<'a, const B: usize> {
     cars: [&'a QuarterCar; B],
@@ -332,9 +374,9 @@ pub struct QuarterCar {
     pub tyre: VerticalTyre,
 }
 
-impl QuarterCar {
+impl LumpedModel<1> for QuarterCar {
     /// One corner of `axle` of `vehicle`: half the axle's sprung and unsprung mass.
-    pub fn from_vehicle(vehicle: &Vehicle, axle: AxlePosition) -> QuarterCar {
+    fn from_vehicle(vehicle: &Vehicle, axle: AxlePosition) -> QuarterCar {
         let a = vehicle.axle(axle);
         QuarterCar {
             sprung_mass_kg: 0.5 * a.sprung_mass_kg,
@@ -347,11 +389,34 @@ impl QuarterCar {
         }
     }
 
-    /// The same model with other scales.
-    pub fn with_scales(&self, scales: Scales) -> QuarterCar {
+    fn with_scales(&self, scales: Scales) -> QuarterCar {
         QuarterCar { strut: self.strut.with_scales(scales), ..self.clone() }
     }
 
+    #[inline]
+    fn run_batch<const B: usize>(
+        cars: [&QuarterCar; B],
+        road: &RoadInput,
+        integrator: Integrator,
+        mut sink: impl FnMut(usize, &[RideSample<1>; B]),
+    ) {
+        let c: [Consts; B] = std::array::from_fn(|b| cars[b].consts());
+        let z_start = road.samples[0].z_left_m;
+        let mut y = [[z_start, 0.0, z_start, 0.0]; B];
+        let sys = QuarterBatch { cars, consts: c, road };
+        integrate(&sys, &mut y, road.steps, road.dt_s, integrator, |i, y, dy, f_tyre| {
+            let s = std::array::from_fn(|b| RideSample {
+                body_accel_m_s2: dy[b][1],
+                tyre_force_n: [f_tyre[b]],
+                travel_m: [y[b][2] - y[b][0]],
+                roll_rad: 0.0,
+            });
+            sink(i, &s);
+        });
+    }
+}
+
+impl QuarterCar {
     /// Static strut compression (m) and tyre deflection (m) on a level road.
     pub fn static_deflections_m(&self) -> (f64, f64) {
         let x0 = self.strut.static_compression_m(self.sprung_mass_kg * GRAVITY_M_S2);
@@ -374,54 +439,6 @@ impl QuarterCar {
     fn consts(&self) -> Consts {
         let statics = self.static_deflections_m();
         Consts::new(statics, self.sprung_mass_kg, self.unsprung_mass_kg, f64::INFINITY, f64::INFINITY)
-    }
-
-    /// Runs the model over the left track of `road` with `integrator`, starting at rest in static
-    /// equilibrium on the road height at t = 0.
-    pub fn simulate(&self, road: &RoadInput, integrator: Integrator) -> RideResponse {
-        let [r] = QuarterCar::simulate_batch([self], road, integrator);
-        r
-    }
-
-    /// Runs `B` quarter cars (e.g. designs of an optimisation) over the same road in lockstep;
-    /// each result equals its single [`QuarterCar::simulate`] run bit for bit.
-    pub fn simulate_batch<const B: usize>(
-        cars: [&QuarterCar; B],
-        road: &RoadInput,
-        integrator: Integrator,
-    ) -> [RideResponse; B] {
-        let mut out: [RideResponse; B] =
-            std::array::from_fn(|_| RideResponse::with_capacity::<1>(road.dt_s, road.steps));
-        QuarterCar::run_batch(cars, road, integrator, |_, s| {
-            for b in 0..B {
-                out[b].push(&s[b]);
-            }
-        });
-        out
-    }
-
-    /// Runs `B` quarter cars over the same road in lockstep, handing `sink` the samples of every
-    /// step (step index, then one sample per car) instead of storing them.
-    #[inline]
-    pub fn run_batch<const B: usize>(
-        cars: [&QuarterCar; B],
-        road: &RoadInput,
-        integrator: Integrator,
-        mut sink: impl FnMut(usize, &[RideSample<1>; B]),
-    ) {
-        let c: [Consts; B] = std::array::from_fn(|b| cars[b].consts());
-        let z_start = road.samples[0].z_left_m;
-        let mut y = [[z_start, 0.0, z_start, 0.0]; B];
-        let sys = QuarterBatch { cars, consts: c, road };
-        integrate(&sys, &mut y, road.steps, road.dt_s, integrator, |i, y, dy, f_tyre| {
-            let s = std::array::from_fn(|b| RideSample {
-                body_accel_m_s2: dy[b][1],
-                tyre_force_n: [f_tyre[b]],
-                travel_m: [y[b][2] - y[b][0]],
-                roll_rad: 0.0,
-            });
-            sink(i, &s);
-        });
     }
 
     /// State history `[z_s, z_s', z_u, z_u']` (m, m/s; from static equilibrium on a level road)
@@ -460,10 +477,10 @@ pub struct HalfCar {
     pub tyre: VerticalTyre,
 }
 
-impl HalfCar {
+impl LumpedModel<2> for HalfCar {
     /// The half car of `axle`: the axle's share of the sprung mass, and of the body roll inertia
     /// in the same proportion (the rest of the body is carried by the other axle).
-    pub fn from_vehicle(vehicle: &Vehicle, axle: AxlePosition) -> HalfCar {
+    fn from_vehicle(vehicle: &Vehicle, axle: AxlePosition) -> HalfCar {
         let a = vehicle.axle(axle);
         let share = a.sprung_mass_kg / vehicle.spec.mass.sprung_kg;
         HalfCar {
@@ -482,66 +499,12 @@ impl HalfCar {
         }
     }
 
-    /// The same model with other scales.
-    pub fn with_scales(&self, scales: Scales) -> HalfCar {
+    fn with_scales(&self, scales: Scales) -> HalfCar {
         HalfCar { strut: self.strut.with_scales(scales), ..self.clone() }
     }
 
-    /// Static strut compression (m) and tyre deflection (m) per side on a level road.
-    pub fn static_deflections_m(&self) -> (f64, f64) {
-        let x0 = self.strut.static_compression_m(0.5 * self.sprung_mass_kg * GRAVITY_M_S2);
-        let d0 = 0.5 * (self.sprung_mass_kg + self.unsprung_mass_kg) * GRAVITY_M_S2 / self.tyre.stiffness_n_per_m;
-        (x0, d0)
-    }
-
-    /// Derivative of y = [z_s, phi_s, z_u, phi_u, z_s', phi_s', z_u', phi_u'] and the tyre loads.
-    #[inline(always)]
-    fn derivative(&self, c: &Consts, y: &[f64; 8], zl: f64, zl_dot: f64, zr: f64, zr_dot: f64) -> ([f64; 8], f64, f64) {
-        let Consts { x0, d0, inv_sprung, inv_unsprung, inv_sprung_roll, inv_unsprung_roll } = *c;
-        let [zs, ps, zu, pu, vs, ws, vu, wu] = *y;
-        let hs = 0.5 * self.spring_track_m;
-        let ht = 0.5 * self.track_m;
-        // Strut compressions: axle point minus body point, left at +s/2, right at -s/2.
-        let f_l = self.strut.force_n(x0 + (zu + pu * hs) - (zs + ps * hs), (vu + wu * hs) - (vs + ws * hs));
-        let f_r = self.strut.force_n(x0 + (zu - pu * hs) - (zs - ps * hs), (vu - wu * hs) - (vs - ws * hs));
-        let t_l = self.tyre.force_n(d0 + zl - (zu + pu * ht), zl_dot - (vu + wu * ht));
-        let t_r = self.tyre.force_n(d0 + zr - (zu - pu * ht), zr_dot - (vu - wu * ht));
-        let bar = self.antiroll_n_m_per_rad * (ps - pu);
-        let a_s = (f_l + f_r) * inv_sprung - GRAVITY_M_S2;
-        let al_s = ((f_l - f_r) * hs - bar) * inv_sprung_roll;
-        let a_u = (t_l + t_r - f_l - f_r) * inv_unsprung - GRAVITY_M_S2;
-        let al_u = (-(f_l - f_r) * hs + (t_l - t_r) * ht + bar) * inv_unsprung_roll;
-        ([vs, ws, vu, wu, a_s, al_s, a_u, al_u], t_l, t_r)
-    }
-
-    /// Runs the model over both tracks of `road` with `integrator`, starting at rest in static
-    /// equilibrium on the road at t = 0 (body and axle rolled to the road's cross slope there).
-    pub fn simulate(&self, road: &RoadInput, integrator: Integrator) -> RideResponse {
-        let [r] = HalfCar::simulate_batch([self], road, integrator);
-        r
-    }
-
-    /// Runs `B` half cars over the same road in lockstep; each result equals its single
-    /// [`HalfCar::simulate`] run bit for bit.
-    pub fn simulate_batch<const B: usize>(
-        cars: [&HalfCar; B],
-        road: &RoadInput,
-        integrator: Integrator,
-    ) -> [RideResponse; B] {
-        let mut out: [RideResponse; B] =
-            std::array::from_fn(|_| RideResponse::with_capacity::<2>(road.dt_s, road.steps));
-        HalfCar::run_batch(cars, road, integrator, |_, s| {
-            for b in 0..B {
-                out[b].push(&s[b]);
-            }
-        });
-        out
-    }
-
-    /// Runs `B` half cars over the same road in lockstep, handing `sink` the samples of every
-    /// step (step index, then one sample per car) instead of storing them.
     #[inline]
-    pub fn run_batch<const B: usize>(
+    fn run_batch<const B: usize>(
         cars: [&HalfCar; B],
         road: &RoadInput,
         integrator: Integrator,
@@ -577,5 +540,34 @@ impl HalfCar {
             });
             sink(i, &s);
         });
+    }
+}
+
+impl HalfCar {
+    /// Static strut compression (m) and tyre deflection (m) per side on a level road.
+    pub fn static_deflections_m(&self) -> (f64, f64) {
+        let x0 = self.strut.static_compression_m(0.5 * self.sprung_mass_kg * GRAVITY_M_S2);
+        let d0 = 0.5 * (self.sprung_mass_kg + self.unsprung_mass_kg) * GRAVITY_M_S2 / self.tyre.stiffness_n_per_m;
+        (x0, d0)
+    }
+
+    /// Derivative of y = [z_s, phi_s, z_u, phi_u, z_s', phi_s', z_u', phi_u'] and the tyre loads.
+    #[inline(always)]
+    fn derivative(&self, c: &Consts, y: &[f64; 8], zl: f64, zl_dot: f64, zr: f64, zr_dot: f64) -> ([f64; 8], f64, f64) {
+        let Consts { x0, d0, inv_sprung, inv_unsprung, inv_sprung_roll, inv_unsprung_roll } = *c;
+        let [zs, ps, zu, pu, vs, ws, vu, wu] = *y;
+        let hs = 0.5 * self.spring_track_m;
+        let ht = 0.5 * self.track_m;
+        // Strut compressions: axle point minus body point, left at +s/2, right at -s/2.
+        let f_l = self.strut.force_n(x0 + (zu + pu * hs) - (zs + ps * hs), (vu + wu * hs) - (vs + ws * hs));
+        let f_r = self.strut.force_n(x0 + (zu - pu * hs) - (zs - ps * hs), (vu - wu * hs) - (vs - ws * hs));
+        let t_l = self.tyre.force_n(d0 + zl - (zu + pu * ht), zl_dot - (vu + wu * ht));
+        let t_r = self.tyre.force_n(d0 + zr - (zu - pu * ht), zr_dot - (vu - wu * ht));
+        let bar = self.antiroll_n_m_per_rad * (ps - pu);
+        let a_s = (f_l + f_r) * inv_sprung - GRAVITY_M_S2;
+        let al_s = ((f_l - f_r) * hs - bar) * inv_sprung_roll;
+        let a_u = (t_l + t_r - f_l - f_r) * inv_unsprung - GRAVITY_M_S2;
+        let al_u = (-(f_l - f_r) * hs + (t_l - t_r) * ht + bar) * inv_unsprung_roll;
+        ([vs, ws, vu, wu, a_s, al_s, a_u, al_u], t_l, t_r)
     }
 }

@@ -5,7 +5,7 @@
 use crate::characteristic::Scales;
 use crate::comfort::{FrequencyWeighter, Weighting};
 use crate::error::{Error, Result};
-use crate::lumped::{HalfCar, Integrator, QuarterCar, RideResponse, RideSample, RoadInput};
+use crate::lumped::{HalfCar, Integrator, LumpedModel, QuarterCar, RideResponse, RideSample, RoadInput};
 use crate::road::{Profile, RoadSpec, Spectrum};
 use crate::vehicle::{AxlePosition, GRAVITY_M_S2, Vehicle};
 use rayon::prelude::*;
@@ -252,39 +252,33 @@ impl Objective {
         i
     }
 
-    /// The indices of `B` designs run in lockstep. The run streams into [`IndexAccumulator`]s,
-    /// so nothing but the body acceleration (needed whole for the weighting) is stored.
+    /// The indices of `B` designs run in lockstep.
     fn indices_batch<const B: usize>(&self, scales: [Scales; B], ws: &mut Workspace) -> [Indices; B] {
-        let (axle, integrator, skip) = (self.problem.axle, self.problem.integrator, self.skip);
-        let n = self.road.steps - skip;
         match self.problem.model {
-            Model::Quarter => {
-                let base = QuarterCar::from_vehicle(&self.vehicle, axle);
-                let cars: [QuarterCar; B] = std::array::from_fn(|b| base.with_scales(scales[b]));
-                let mut acc: [IndexAccumulator<1>; B] = std::array::from_fn(|_| IndexAccumulator::new(n));
-                QuarterCar::run_batch::<B>(std::array::from_fn(|b| &cars[b]), &self.road, integrator, |i, s| {
-                    if i >= skip {
-                        for b in 0..B {
-                            acc[b].add(&s[b]);
-                        }
-                    }
-                });
-                acc.map(|a| a.indices(ws))
-            }
-            Model::Half => {
-                let base = HalfCar::from_vehicle(&self.vehicle, axle);
-                let cars: [HalfCar; B] = std::array::from_fn(|b| base.with_scales(scales[b]));
-                let mut acc: [IndexAccumulator<2>; B] = std::array::from_fn(|_| IndexAccumulator::new(n));
-                HalfCar::run_batch::<B>(std::array::from_fn(|b| &cars[b]), &self.road, integrator, |i, s| {
-                    if i >= skip {
-                        for b in 0..B {
-                            acc[b].add(&s[b]);
-                        }
-                    }
-                });
-                acc.map(|a| a.indices(ws))
-            }
+            Model::Quarter => self.streamed_indices::<QuarterCar, 1, B>(scales, ws),
+            Model::Half => self.streamed_indices::<HalfCar, 2, B>(scales, ws),
         }
+    }
+
+    /// The indices of `B` designs of model `M`: the run streams into [`IndexAccumulator`]s, so
+    /// nothing but the body acceleration (needed whole for the weighting) is stored.
+    fn streamed_indices<M: LumpedModel<W>, const W: usize, const B: usize>(
+        &self,
+        scales: [Scales; B],
+        ws: &mut Workspace,
+    ) -> [Indices; B] {
+        let skip = self.skip;
+        let base = M::from_vehicle(&self.vehicle, self.problem.axle);
+        let models: [M; B] = std::array::from_fn(|b| base.with_scales(scales[b]));
+        let mut acc: [IndexAccumulator<W>; B] = std::array::from_fn(|_| IndexAccumulator::new(self.road.steps - skip));
+        M::run_batch::<B>(std::array::from_fn(|b| &models[b]), &self.road, self.problem.integrator, |i, s| {
+            if i >= skip {
+                for b in 0..B {
+                    acc[b].add(&s[b]);
+                }
+            }
+        });
+        acc.map(|a| a.indices(ws))
     }
 
     /// Objective value of indices: eq 21 (quarter) or eq 22 (half), normalised if asked.

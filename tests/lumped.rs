@@ -3,7 +3,7 @@
 
 use ridelab::characteristic::Strut;
 use ridelab::characteristic::{DamperSpec, SpringSpec, StrutSpec};
-use ridelab::lumped::{HalfCar, Integrator, QuarterCar, RoadInput, RoadSample, VerticalTyre};
+use ridelab::lumped::{HalfCar, Integrator, LumpedModel, QuarterCar, RoadInput, RoadSample, VerticalTyre};
 use ridelab::vehicle::{AxlePosition, GRAVITY_M_S2, Vehicle};
 use std::f64::consts::PI;
 use std::path::Path;
