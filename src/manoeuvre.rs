@@ -81,8 +81,10 @@ fn default_dx() -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpeedSpec {
-    /// Entry and target speed (km/h).
-    pub target_kmh: f64,
+    /// Entry and target speed (km/h); absent with a `search`, which sets it run by run.
+    pub target_kmh: Option<f64>,
+    /// The ISO 3888 entry-speed search: one run per entry speed.
+    pub search: Option<SpeedSearch>,
     /// Brake to a stop once the CoG passes this distance (m); absent: keep the speed.
     pub stop_after_m: Option<f64>,
     /// Release the throttle (coast) from the start of an open-loop steering input.
@@ -99,13 +101,67 @@ pub struct SpeedSpec {
 }
 
 impl SpeedSpec {
-    /// Target speed (m/s) at time `t_s`.
-    pub fn target_m_s(&self, t_s: f64) -> f64 {
+    /// Target speed (m/s) at time `t_s` for the entry speed `target_kmh` (the ramp starts there).
+    pub fn target_m_s(&self, target_kmh: f64, t_s: f64) -> f64 {
         let kmh = match (self.ramp_kmh_per_s, self.ramp_to_kmh) {
-            (Some(rate), top) => (self.target_kmh + rate * t_s).min(top.unwrap_or(f64::INFINITY)),
-            (None, _) => self.target_kmh,
+            (Some(rate), top) => (target_kmh + rate * t_s).min(top.unwrap_or(f64::INFINITY)),
+            (None, _) => target_kmh,
         };
         kmh / 3.6
+    }
+}
+
+/// The entry-speed search of ISO 3888-1 and ISO 3888-2 (ISO 3888-2 asks for the highest entry
+/// speed at which the vehicle passes the course without a cone hit): independent runs at the
+/// entry speeds `from_kmh`, `from_kmh + step_kmh`, ... up to `to_kmh`, in ascending order. The
+/// first speed that fails a criterion ends the search, unless `continue_after_failure`; either
+/// way the result is the highest speed below the first failure.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedSearch {
+    /// Lowest entry speed (km/h).
+    pub from_kmh: f64,
+    /// Increment (km/h).
+    pub step_kmh: f64,
+    /// Highest entry speed (km/h); the last run is the last whole step not above it.
+    pub to_kmh: f64,
+    /// Run the speeds above the first failure too (for a map; they do not change the result).
+    #[serde(default)]
+    pub continue_after_failure: bool,
+}
+
+/// One entry speed of a search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SearchSpeed {
+    /// Position in the search, from 1.
+    pub index: usize,
+    /// Entry speed (km/h).
+    pub entry_kmh: f64,
+}
+
+impl SearchSpeed {
+    /// A label for tables: `62.0 km/h`.
+    pub fn label(&self) -> String {
+        format!("{:.1} km/h", self.entry_kmh)
+    }
+
+    /// The run's output sub-directory: `12_62.0kmh`.
+    pub fn dir_name(&self) -> String {
+        format!("{:02}_{:.1}kmh", self.index, self.entry_kmh)
+    }
+}
+
+impl SpeedSearch {
+    /// The entry speeds in run order: `from + i step` for `i = 0, 1, ...` while not above `to`
+    /// (to 1e-9 km/h, so that a whole number of steps reaches `to` exactly).
+    pub fn speeds(&self) -> Vec<SearchSpeed> {
+        let n = ((self.to_kmh - self.from_kmh) / self.step_kmh + 1e-9).floor().max(0.0) as usize + 1;
+        (0..n.min(MAX_SERIES_RUNS + 1))
+            .map(|i| {
+                let kmh = self.from_kmh + i as f64 * self.step_kmh;
+                SearchSpeed { index: i + 1, entry_kmh: (kmh * 1e9).round() / 1e9 }
+            })
+            .collect()
     }
 }
 
@@ -299,6 +355,9 @@ pub struct Criteria {
     pub max_understeer_gradient_deg_per_g: Option<f64>,
     /// ISO 4138: largest roll gradient (deg/g).
     pub max_roll_gradient_deg_per_g: Option<f64>,
+    /// Entry-speed search only: least highest passing entry speed (km/h); absent, the search
+    /// passes when its lowest speed passes.
+    pub min_passing_entry_kmh: Option<f64>,
 }
 
 impl Criteria {
@@ -336,6 +395,28 @@ pub struct ManoeuvreSpec {
     pub criteria: Criteria,
 }
 
+/// The lane edge a cone marks, seen in the direction of travel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConeEdge {
+    /// Left edge (larger y).
+    Left,
+    /// Right edge.
+    Right,
+}
+
+/// Where along its section a cone stands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConeStation {
+    /// The section's beginning.
+    Start,
+    /// Its middle.
+    Middle,
+    /// Its end.
+    End,
+}
+
 /// A cone of the course.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Cone {
@@ -345,6 +426,40 @@ pub struct Cone {
     pub y_m: f64,
     /// Section of the course it marks (1, 3 or 5).
     pub section: u8,
+    /// Lane edge it marks.
+    pub edge: ConeEdge,
+    /// Where along the section it stands.
+    pub station: ConeStation,
+}
+
+impl Cone {
+    /// A label: `s3 left start`.
+    pub fn label(&self) -> String {
+        let edge = match self.edge {
+            ConeEdge::Left => "left",
+            ConeEdge::Right => "right",
+        };
+        let station = match self.station {
+            ConeStation::Start => "start",
+            ConeStation::Middle => "middle",
+            ConeStation::End => "end",
+        };
+        format!("s{} {edge} {station}", self.section)
+    }
+}
+
+/// The cones of lane sections `(start, end, centre line y, width, section)`: at the start,
+/// middle and end of each, on both edges.
+fn lane_cones(sections: &[(f64, f64, f64, f64, u8)]) -> Vec<Cone> {
+    let mut cones = Vec::new();
+    for &(a, e, yc, w, section) in sections {
+        for (x_m, station) in [(a, ConeStation::Start), (0.5 * (a + e), ConeStation::Middle), (e, ConeStation::End)] {
+            for (y_m, edge) in [(yc + w / 2.0, ConeEdge::Left), (yc - w / 2.0, ConeEdge::Right)] {
+                cones.push(Cone { x_m, y_m, section, edge, station });
+            }
+        }
+    }
+    cones
 }
 
 /// Start of the lane-change and straight courses: CoG at x = 8 m on y = 0.
@@ -359,6 +474,8 @@ pub struct Course {
     pub cones: Vec<Cone>,
     /// Where the run starts: CoG position (m), heading +x.
     pub start_m: [f64; 2],
+    /// Where a lane-change course begins (m): its entry speed is measured there.
+    pub entry_x_m: Option<f64>,
 }
 
 impl ManoeuvreSpec {
@@ -374,7 +491,22 @@ impl ManoeuvreSpec {
         check_range(f, "road.length_m", self.road.length_m, 20.0, 20_000.0)?;
         check_range(f, "road.width_m", self.road.width_m, 3.0, 1000.0)?;
         check_range(f, "road.dx_m", self.road.dx_m, 0.005, 1.0)?;
-        check_range(f, "speed.target_kmh", self.speed.target_kmh, 1.0, 250.0)?;
+        match (self.speed.target_kmh, &self.speed.search) {
+            (Some(v), None) => {
+                check_range(f, "speed.target_kmh", v, 1.0, 250.0)?;
+            }
+            (None, Some(search)) => self.validate_search(f, search)?,
+            (Some(_), Some(_)) => {
+                return Err(Error::input(
+                    f,
+                    "speed.target_kmh",
+                    "give either `target_kmh` or `search` (the search sets the entry speed), not both",
+                ));
+            }
+            (None, None) => {
+                return Err(Error::input(f, "speed.target_kmh", "missing (or give an entry-speed `search`)"));
+            }
+        }
         check_positive(f, "driver.min_look_ahead_m", self.driver.min_look_ahead_m)?;
         check_range(f, "driver.preview_s", self.driver.preview_s, 0.0, 10.0)?;
         check_range(f, "max_time_s", self.max_time_s, 0.1, 3600.0)?;
@@ -411,9 +543,12 @@ impl ManoeuvreSpec {
         }
         if let Some(rate) = self.speed.ramp_kmh_per_s {
             check_range(f, "speed.ramp_kmh_per_s", rate, 0.0, 36.0)?;
+            if self.speed.search.is_some() {
+                return Err(Error::input(f, "speed.ramp_kmh_per_s", "a ramp needs `target_kmh`, not a `search`"));
+            }
         }
         if let Some(top) = self.speed.ramp_to_kmh {
-            check_range(f, "speed.ramp_to_kmh", top, self.speed.target_kmh, 250.0)?;
+            check_range(f, "speed.ramp_to_kmh", top, self.speed.target_kmh.unwrap_or(1.0), 250.0)?;
             if self.speed.ramp_kmh_per_s.is_none() {
                 return Err(Error::input(f, "speed.ramp_to_kmh", "needs `ramp_kmh_per_s`"));
             }
@@ -445,6 +580,13 @@ impl ManoeuvreSpec {
                     return Err(Error::input(f, key, "an ISO 7401 criterion needs `steering.type = \"step\"`"));
                 }
             }
+        }
+        if let Some(min) = self.criteria.min_passing_entry_kmh {
+            let key = "criteria.min_passing_entry_kmh";
+            let Some(search) = &self.speed.search else {
+                return Err(Error::input(f, key, "needs an entry-speed search (`speed.search`)"));
+            };
+            check_range(f, key, min, 1.0, search.to_kmh)?;
         }
         if let Some(SteeringSpec::SineWithDwell { amplitude, series: Some(series), .. }) = &self.steering {
             let key = "steering.series";
@@ -480,6 +622,37 @@ impl ManoeuvreSpec {
         Ok(())
     }
 
+    /// Checks an entry-speed search: speeds within 1..250 km/h, `step_kmh > 0`,
+    /// `to_kmh >= from_kmh`, at most [`MAX_SERIES_RUNS`] runs, an ISO 3888 course, and
+    /// `criteria.min_passing_entry_kmh` not above `to_kmh`.
+    fn validate_search(&self, f: &FsPath, search: &SpeedSearch) -> Result<()> {
+        let key = "speed.search";
+        check_range(f, &format!("{key}.from_kmh"), search.from_kmh, 1.0, 250.0)?;
+        check_range(f, &format!("{key}.to_kmh"), search.to_kmh, 1.0, 250.0)?;
+        check_positive(f, &format!("{key}.step_kmh"), search.step_kmh)?;
+        if search.to_kmh < search.from_kmh {
+            return Err(Error::input(
+                f,
+                format!("{key}.to_kmh"),
+                format!("must be >= from_kmh ({}), got {}", search.from_kmh, search.to_kmh),
+            ));
+        }
+        if (search.to_kmh - search.from_kmh) / search.step_kmh >= MAX_SERIES_RUNS as f64 {
+            return Err(Error::input(f, key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
+        }
+        if !matches!(self.course, CourseSpec::Iso3888_1 { .. } | CourseSpec::Iso3888_2 { .. }) {
+            return Err(Error::input(
+                f,
+                key,
+                "an entry-speed search needs `course.type = \"iso3888_1\"` or `\"iso3888_2\"`",
+            ));
+        }
+        if self.series().is_some() {
+            return Err(Error::input(f, key, "one series per file: not with `steering.series`"));
+        }
+        Ok(())
+    }
+
     /// The amplitude series of the steering input, if it has one.
     pub fn series(&self) -> Option<&AmplitudeSeries> {
         match &self.steering {
@@ -497,6 +670,7 @@ impl ManoeuvreSpec {
                 path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: vec![0.0; n] }),
                 cones: vec![],
                 start_m: START_M,
+                entry_x_m: None,
             }),
             CourseSpec::ConstantRadius { radius_m } => {
                 let centre_m = [0.5 * self.road.length_m, 0.0];
@@ -504,6 +678,7 @@ impl ManoeuvreSpec {
                     path: Path::Circle(CirclePath { centre_m, radius_m }),
                     cones: vec![],
                     start_m: [centre_m[0], -radius_m],
+                    entry_x_m: None,
                 })
             }
             CourseSpec::Iso3888_2 { entry_x_m: x0 } => {
@@ -528,13 +703,7 @@ impl ManoeuvreSpec {
                     (x0 + 25.5, x0 + 36.5, y3, w3, 3),
                     (x0 + 49.0, x0 + 61.0, y5, w5, 5),
                 ];
-                let mut cones = Vec::new();
-                for (a, e, yc, w, s) in sections {
-                    for x in [a, 0.5 * (a + e), e] {
-                        cones.push(Cone { x_m: x, y_m: yc + w / 2.0, section: s });
-                        cones.push(Cone { x_m: x, y_m: yc - w / 2.0, section: s });
-                    }
-                }
+                let cones = lane_cones(&sections);
                 let blend = |x: f64, a: f64, e: f64| {
                     0.5 - 0.5 * (std::f64::consts::PI * ((x - a) / (e - a)).clamp(0.0, 1.0)).cos()
                 };
@@ -544,7 +713,12 @@ impl ManoeuvreSpec {
                         y3 * blend(x, x0 + 10.0, x0 + 27.0) + (y5 - y3) * blend(x, x0 + 34.0, x0 + 51.0)
                     })
                     .collect();
-                Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones, start_m: START_M })
+                Ok(Course {
+                    path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }),
+                    cones,
+                    start_m: START_M,
+                    entry_x_m: Some(x0),
+                })
             }
             CourseSpec::Iso3888_1 { entry_x_m: x0 } => {
                 let b = width_m;
@@ -571,13 +745,7 @@ impl ManoeuvreSpec {
                     (x0 + 45.0, x0 + 70.0, offset, widths[1], 3),
                     (x0 + 95.0, x0 + 110.0, 0.0, widths[2], 5),
                 ];
-                let mut cones = Vec::new();
-                for (a, e, yc, w, s) in sections {
-                    for x in [a, 0.5 * (a + e), e] {
-                        cones.push(Cone { x_m: x, y_m: yc + w / 2.0, section: s });
-                        cones.push(Cone { x_m: x, y_m: yc - w / 2.0, section: s });
-                    }
-                }
+                let cones = lane_cones(&sections);
                 // Reference path: lane centres joined by half-cosine transitions that begin 5 m before a
                 // section ends and finish 5 m into the next, using the lanes' slack (within 0.2 m of
                 // the lane centre at the cones) to lower the lateral acceleration asked for.
@@ -590,7 +758,12 @@ impl ManoeuvreSpec {
                         offset * (blend(x, x0 + 10.0, x0 + 50.0) - blend(x, x0 + 65.0, x0 + 100.0))
                     })
                     .collect();
-                Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones, start_m: START_M })
+                Ok(Course {
+                    path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }),
+                    cones,
+                    start_m: START_M,
+                    entry_x_m: Some(x0),
+                })
             }
         }
     }
@@ -644,7 +817,8 @@ pub struct Telemetry {
 
 /// Runs `vehicle` (scales applied) through the manoeuvre `spec` read from `file`.
 ///
-/// A spec with an amplitude series is an error here: [`run_series`] runs it.
+/// A spec with an amplitude series or an entry-speed search is an error here: [`run_series`]
+/// and [`run_speed_search`] run them.
 pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Course, Telemetry)> {
     if spec.series().is_some() {
         return Err(Error::input(
@@ -653,10 +827,19 @@ pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Co
             "an amplitude series is one run per amplitude: it runs with `ridelab run` or `ridelab check`",
         ));
     }
+    if spec.speed.search.is_some() {
+        return Err(Error::input(
+            file,
+            "speed.search",
+            "an entry-speed search is one run per speed: it runs with `ridelab run` or `ridelab check`",
+        ));
+    }
+    let target_kmh =
+        spec.speed.target_kmh.ok_or_else(|| Error::input(file, "speed.target_kmh", "missing (needed for one run)"))?;
     let course = spec.course(file, vehicle.spec.geometry.width_m)?;
     let track = 0.5 * (vehicle.front.track_m + vehicle.rear.track_m);
     let road = spec.road_surface(track);
-    let v_target = spec.speed.target_kmh / 3.6;
+    let v_target = target_kmh / 3.6;
     let [x_start, y_start] = course.start_m;
     let start = StartPose { x_m: x_start, y_m: y_start, yaw_rad: 0.0, speed_m_s: v_target };
     let options = SimOptions::default();
@@ -705,7 +888,7 @@ pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Co
         } else if coasting {
             (0.0, 0.0)
         } else {
-            speed.update(spec.speed.target_m_s(s.t_s), v, options.dt_s)
+            speed.update(spec.speed.target_m_s(target_kmh, s.t_s), v, options.dt_s)
         };
         let handwheel = match &robot {
             Some(r) => r.handwheel_rad(s.t_s, s.angular_velocity_body_rad_s[0], &mut robot_state),
@@ -882,6 +1065,59 @@ pub fn run_series(
         if rolled {
             outcome.stopped_by_rollover = Some(*a);
             break;
+        }
+    }
+    Ok(outcome)
+}
+
+/// One run of an entry-speed search at `speed`: the spec with that entry speed and no search.
+pub fn run_speed(
+    spec: &ManoeuvreSpec,
+    file: &FsPath,
+    vehicle: &Vehicle,
+    speed: &SearchSpeed,
+) -> Result<(Course, Telemetry)> {
+    let mut one = spec.clone();
+    one.speed.target_kmh = Some(speed.entry_kmh);
+    one.speed.search = None;
+    run(&one, file, vehicle)
+}
+
+/// How an entry-speed search went: the speeds planned, how many were run, and the first that
+/// failed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchOutcome {
+    /// Every planned speed, ascending.
+    pub planned: Vec<SearchSpeed>,
+    /// How many of them were run.
+    pub runs: usize,
+    /// The lowest speed that failed a criterion.
+    pub first_failure: Option<SearchSpeed>,
+}
+
+/// Runs `spec`'s entry-speed search in ascending order, handing each run to `judge`, which
+/// returns whether the run passed every criterion. The first failure ends the search unless the
+/// search asks to continue. Errors without a search.
+pub fn run_speed_search(
+    spec: &ManoeuvreSpec,
+    file: &FsPath,
+    vehicle: &Vehicle,
+    mut judge: impl FnMut(&SearchSpeed, Course, Telemetry) -> Result<bool>,
+) -> Result<SearchOutcome> {
+    let search = spec
+        .speed
+        .search
+        .as_ref()
+        .ok_or_else(|| Error::input(file, "speed.search", "missing: not an entry-speed search"))?;
+    let mut outcome = SearchOutcome { planned: search.speeds(), runs: 0, first_failure: None };
+    for speed in outcome.planned.clone() {
+        let (course, t) = run_speed(spec, file, vehicle, &speed)?;
+        outcome.runs += 1;
+        if !judge(&speed, course, t)? && outcome.first_failure.is_none() {
+            outcome.first_failure = Some(speed);
+            if !search.continue_after_failure {
+                break;
+            }
         }
     }
     Ok(outcome)

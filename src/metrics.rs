@@ -1,10 +1,11 @@
 //! Metrics of one full-vehicle run (seed section 5.3: roll, roll rate, yaw rate, body and wheel
 //! acceleration PSDs; ISO 7401 step-steer response; FMVSS 126 sine-with-dwell measures) and the
-//! pass criteria of the manoeuvre file, for one run or an FMVSS 126 amplitude series.
+//! pass criteria of the manoeuvre file, for one run, an FMVSS 126 amplitude series or an ISO 3888
+//! entry-speed search.
 
 use crate::comfort::{Weighting, rms, weight_frequency_domain};
 use crate::driver::{Path, SteeringRobot};
-use crate::manoeuvre::{Cone, Course, Criteria, SeriesAmplitude, SeriesOutcome, Telemetry};
+use crate::manoeuvre::{Cone, Course, Criteria, SearchOutcome, SearchSpeed, SeriesAmplitude, SeriesOutcome, Telemetry};
 use crate::signal::welch_psd;
 use crate::sim::VehicleState;
 use crate::vehicle::{GRAVITY_M_S2, Vehicle};
@@ -71,6 +72,8 @@ pub struct Metrics {
     pub max_abs_sideslip_deg: f64,
     /// Largest |lateral deviation| of the CoG from the reference path (m).
     pub max_path_deviation_m: f64,
+    /// Speed when the CoG passed the entry of a lane-change course (m/s).
+    pub entry_speed_m_s: Option<f64>,
     /// Cones touched.
     pub cone_hits: Vec<ConeHit>,
     /// Largest simultaneous lift of the two wheels of one side (m).
@@ -353,6 +356,10 @@ pub fn compute(vehicle: &Vehicle, course: &Course, t: &Telemetry) -> Metrics {
         peak_lateral_accel_m_s2: max_abs(s.iter().map(|x| x.acceleration_body_m_s2[1])),
         max_abs_sideslip_deg: deg(max_abs(s.iter().map(|x| x.sideslip_rad))),
         max_path_deviation_m: max_abs(t.path_error_m.iter().copied()),
+        entry_speed_m_s: course
+            .entry_x_m
+            .and_then(|x| s.iter().find(|st| st.position_m[0] >= x))
+            .map(|st| st.velocity_body_m_s[0].hypot(st.velocity_body_m_s[1])),
         cone_hits,
         max_two_wheel_lift_m,
         two_wheel_lift: max_two_wheel_lift_m >= TWO_WHEEL_LIFT_M,
@@ -571,6 +578,141 @@ impl SeriesResult {
                 r.verdicts
                     .iter()
                     .map(|v| Verdict { criterion: format!("{}: {}", r.amplitude.label(), v.criterion), ..v.clone() })
+            })
+            .collect()
+    }
+}
+
+/// One entry speed of an ISO 3888 entry-speed search: how the run went and its verdicts.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpeedRun {
+    /// The entry speed asked for.
+    #[serde(flatten)]
+    pub speed: SearchSpeed,
+    /// Speed measured when the CoG passed the course's entry (km/h).
+    pub measured_entry_kmh: Option<f64>,
+    /// How the run ended.
+    pub ending: String,
+    /// Cones touched, in order.
+    pub cone_hits: Vec<ConeHit>,
+    /// Two wheels of one side lifted 50.8 mm or more.
+    pub two_wheel_lift: bool,
+    /// Largest two-wheel lift (m).
+    pub max_two_wheel_lift_m: f64,
+    /// The run ended in a rollover.
+    pub rollover: bool,
+    /// Largest |roll angle| (deg).
+    pub max_abs_roll_deg: f64,
+    /// The criteria at this speed.
+    pub verdicts: Vec<Verdict>,
+    /// Every criterion passed.
+    pub pass: bool,
+}
+
+impl SpeedRun {
+    /// The run at `speed` with metrics `m` and their `verdicts`.
+    pub fn new(speed: &SearchSpeed, m: &Metrics, verdicts: Vec<Verdict>) -> SpeedRun {
+        SpeedRun {
+            speed: *speed,
+            measured_entry_kmh: m.entry_speed_m_s.map(|v| 3.6 * v),
+            ending: m.ending.clone(),
+            cone_hits: m.cone_hits.clone(),
+            two_wheel_lift: m.two_wheel_lift,
+            max_two_wheel_lift_m: m.max_two_wheel_lift_m,
+            rollover: m.rollover,
+            max_abs_roll_deg: m.max_abs_roll_deg,
+            pass: verdicts.iter().all(|v| v.pass),
+            verdicts,
+        }
+    }
+
+    /// The criteria that failed, by name.
+    pub fn failed(&self) -> Vec<&str> {
+        self.verdicts.iter().filter(|v| !v.pass).map(|v| v.criterion.as_str()).collect()
+    }
+}
+
+/// Name of the result criterion of an entry-speed search.
+pub const SEARCH_CRITERION: &str = "max passing entry speed (km/h)";
+
+/// An ISO 3888 entry-speed search: every run made, ascending, and its result, the highest entry
+/// speed below the first failure. A speed that passes above a failure does not count.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpeedSearchResult {
+    /// Every planned speed.
+    pub planned: Vec<SearchSpeed>,
+    /// The runs made.
+    pub runs: Vec<SpeedRun>,
+    /// The result (km/h): the highest speed below the first failure; `None` when the lowest fails.
+    pub max_passing_entry_kmh: Option<f64>,
+    /// The lowest speed that failed (km/h).
+    pub first_failure_kmh: Option<f64>,
+    /// Speeds above the first failure that passed (km/h; run only with `continue_after_failure`).
+    pub passing_above_failure_kmh: Vec<f64>,
+    /// The entry speed the result must reach (km/h): `criteria.min_passing_entry_kmh`, else the
+    /// lowest speed of the search.
+    pub required_entry_kmh: f64,
+    /// Why the search stopped before its last speed, if it did.
+    pub stopped_early: Option<String>,
+    /// The verdict on the result, [`SEARCH_CRITERION`] against `required_entry_kmh`.
+    pub verdict: Verdict,
+    /// The verdict of the file: the result reaches the required speed.
+    pub pass: bool,
+}
+
+impl SpeedSearchResult {
+    /// The result of `outcome` with its `runs` and the required speed `min_passing_entry_kmh`.
+    pub fn new(outcome: &SearchOutcome, runs: Vec<SpeedRun>, min_passing_entry_kmh: Option<f64>) -> SpeedSearchResult {
+        let first_fail = runs.iter().position(|r| !r.pass);
+        let below = &runs[..first_fail.unwrap_or(runs.len())];
+        let max_passing_entry_kmh = below.last().map(|r| r.speed.entry_kmh);
+        let first_failure_kmh = first_fail.map(|i| runs[i].speed.entry_kmh);
+        let passing_above_failure_kmh = first_fail
+            .map_or_else(Vec::new, |i| runs[i..].iter().filter(|r| r.pass).map(|r| r.speed.entry_kmh).collect());
+        let lowest = outcome.planned.first().map_or(f64::NAN, |s| s.entry_kmh);
+        let required_entry_kmh = min_passing_entry_kmh.unwrap_or(lowest);
+        let value = max_passing_entry_kmh.unwrap_or(f64::NAN);
+        let verdict = Verdict {
+            criterion: SEARCH_CRITERION.into(),
+            value,
+            limit: required_entry_kmh,
+            pass: value >= required_entry_kmh,
+        };
+        let planned = &outcome.planned;
+        let stopped_early = first_fail.filter(|_| runs.len() < planned.len()).map(|i| {
+            let rest = &planned[runs.len()..];
+            format!(
+                "first failure at {} ({}): {} speed{} not run ({} to {})",
+                runs[i].speed.label(),
+                runs[i].failed().join(", "),
+                rest.len(),
+                if rest.len() == 1 { "" } else { "s" },
+                rest[0].label(),
+                rest[rest.len() - 1].label()
+            )
+        });
+        SpeedSearchResult {
+            planned: planned.clone(),
+            pass: verdict.pass,
+            runs,
+            max_passing_entry_kmh,
+            first_failure_kmh,
+            passing_above_failure_kmh,
+            required_entry_kmh,
+            stopped_early,
+            verdict,
+        }
+    }
+
+    /// Every verdict of every speed, each criterion prefixed with its speed (for reading; the
+    /// file's verdict is [`SpeedSearchResult::verdict`]).
+    pub fn speed_verdicts(&self) -> Vec<Verdict> {
+        self.runs
+            .iter()
+            .flat_map(|r| {
+                r.verdicts
+                    .iter()
+                    .map(|v| Verdict { criterion: format!("{}: {}", r.speed.label(), v.criterion), ..v.clone() })
             })
             .collect()
     }

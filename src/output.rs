@@ -3,7 +3,7 @@
 use crate::error::Result;
 use crate::io::write_text;
 use crate::manoeuvre::{Course, Telemetry};
-use crate::metrics::{Metrics, SeriesResult, Verdict};
+use crate::metrics::{Metrics, SeriesResult, SpeedSearchResult, Verdict};
 use crate::plot::{Axes, Series, line_plot};
 use crate::sim::CORNERS;
 use std::fmt::Write as _;
@@ -165,6 +165,33 @@ pub fn write_series_summary(path: &Path, inputs: serde_json::Value, s: &SeriesRe
         "planned": s.planned,
         "stopped_early": s.stopped_early,
         "series": runs,
+    });
+    write_text(path, &serde_json::to_string_pretty(&doc).expect("JSON"))
+}
+
+/// Writes the `summary.json` of an entry-speed search: the file's verdict (`pass`, and
+/// `verdicts`: the result against the required speed), the result `max_passing_entry_kmh`,
+/// `first_failure_kmh`, `passing_above_failure_kmh`, `required_entry_kmh`, the planned speeds,
+/// why the search stopped early (if it did) and `speed_search`, one entry per run with its
+/// sub-directory (`dir`), where that run's own `summary.json`, telemetry and figures are.
+pub fn write_search_summary(path: &Path, inputs: serde_json::Value, s: &SpeedSearchResult, wall_s: f64) -> Result<()> {
+    let mut runs = serde_json::to_value(&s.runs).expect("search serialises");
+    for (value, run) in runs.as_array_mut().into_iter().flatten().zip(&s.runs) {
+        value["dir"] = serde_json::json!(run.speed.dir_name());
+    }
+    let doc = serde_json::json!({
+        "inputs": inputs,
+        "versions": { "ridelab": env!("CARGO_PKG_VERSION") },
+        "wall_time_s": wall_s,
+        "pass": s.pass,
+        "verdicts": [&s.verdict],
+        "max_passing_entry_kmh": s.max_passing_entry_kmh,
+        "first_failure_kmh": s.first_failure_kmh,
+        "passing_above_failure_kmh": s.passing_above_failure_kmh,
+        "required_entry_kmh": s.required_entry_kmh,
+        "planned": s.planned,
+        "stopped_early": s.stopped_early,
+        "speed_search": runs,
     });
     write_text(path, &serde_json::to_string_pretty(&doc).expect("JSON"))
 }

@@ -1,11 +1,18 @@
 //! Manoeuvre runs of the full vehicle: course geometry from ISO 3888-1 by hand, a straight ride
 //! run (Parseval check of the PSDs), rollover handled as a result, bad manoeuvre files; ISO 7401
 //! step-response measures against an analytic second-order response and the single-track model;
-//! the FMVSS 126 amplitude series against the amplitudes of S7.9 worked by hand.
+//! the FMVSS 126 amplitude series against the amplitudes of S7.9 worked by hand; the ISO 3888
+//! entry-speed search against its speeds worked by hand and single-speed runs.
 
 use ridelab::driver::SteeringRobot;
-use ridelab::manoeuvre::{AmplitudeSeries, ManoeuvreSpec, SteeringSpec, Telemetry, run, run_series};
-use ridelab::metrics::{SeriesResult, SeriesRun, body_point_accel_m_s2, compute, step_response, verdicts};
+use ridelab::manoeuvre::{
+    AmplitudeSeries, ManoeuvreSpec, SearchOutcome, SearchSpeed, SpeedSearch, SteeringSpec, Telemetry, run, run_series,
+    run_speed_search,
+};
+use ridelab::metrics::{
+    SeriesResult, SeriesRun, SpeedRun, SpeedSearchResult, Verdict, body_point_accel_m_s2, compute, step_response,
+    verdicts,
+};
 use ridelab::sim::VehicleState;
 use ridelab::vehicle::Vehicle;
 use std::path::Path;
@@ -666,4 +673,231 @@ fn bad_constant_radius_files_name_the_file_and_key() {
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         assert!(err.contains(name) && err.contains(key), "`{name}`, `{key}` missing from {err}");
     }
+}
+
+#[test]
+fn entry_speed_search_speeds_follow_the_spec() {
+    let speeds = |from_kmh: f64, step_kmh: f64, to_kmh: f64| -> Vec<f64> {
+        SpeedSearch { from_kmh, step_kmh, to_kmh, continue_after_failure: false }
+            .speeds()
+            .iter()
+            .map(|s| s.entry_kmh)
+            .collect()
+    };
+    // By hand: 40, 42, ..., 70 is 16 speeds; 40 to 50 in 3s stops at 49 (the last whole step not
+    // above 50); tenths land on tenths; from = to is one run.
+    assert_eq!(speeds(40.0, 2.0, 70.0), (0..16).map(|i| 40.0 + 2.0 * i as f64).collect::<Vec<_>>());
+    assert_eq!(speeds(40.0, 3.0, 50.0), vec![40.0, 43.0, 46.0, 49.0]);
+    assert_eq!(speeds(50.0, 0.1, 50.3), vec![50.0, 50.1, 50.2, 50.3]);
+    assert_eq!(speeds(55.0, 5.0, 55.0), vec![55.0]);
+    let s = SpeedSearch { from_kmh: 40.0, step_kmh: 2.0, to_kmh: 70.0, continue_after_failure: false }.speeds();
+    assert_eq!((s[11].index, s[11].label(), s[11].dir_name()), (12, "62.0 km/h".to_string(), "12_62.0kmh".to_string()));
+}
+
+/// A run at `kmh` (position `index`) that passed or failed, for the search's bookkeeping.
+fn speed_run(index: usize, kmh: f64, pass: bool) -> SpeedRun {
+    let verdict = Verdict { criterion: "cone hits".into(), value: f64::from(u8::from(!pass)), limit: 0.0, pass };
+    SpeedRun {
+        speed: SearchSpeed { index, entry_kmh: kmh },
+        measured_entry_kmh: Some(kmh),
+        ending: "stopped".into(),
+        cone_hits: vec![],
+        two_wheel_lift: false,
+        max_two_wheel_lift_m: 0.0,
+        rollover: false,
+        max_abs_roll_deg: 1.0,
+        verdicts: vec![verdict],
+        pass,
+    }
+}
+
+#[test]
+fn a_speed_passing_above_the_first_failure_does_not_count() {
+    let search = SpeedSearch { from_kmh: 40.0, step_kmh: 5.0, to_kmh: 60.0, continue_after_failure: true };
+    let planned = search.speeds();
+    let outcome = |runs: usize| SearchOutcome { planned: planned.clone(), runs, first_failure: None };
+    // pass, pass, fail, pass, fail: the result is 45 km/h; 55 km/h passed above the failure.
+    let pattern = [true, true, false, true, false];
+    let runs: Vec<SpeedRun> = planned.iter().zip(pattern).map(|(s, p)| speed_run(s.index, s.entry_kmh, p)).collect();
+    let r = SpeedSearchResult::new(&outcome(5), runs, Some(45.0));
+    assert_eq!((r.max_passing_entry_kmh, r.first_failure_kmh), (Some(45.0), Some(50.0)));
+    assert_eq!(r.passing_above_failure_kmh, vec![55.0]);
+    assert!(r.pass && r.verdict.pass && r.verdict.value == 45.0 && r.stopped_early.is_none());
+    // Required 50 km/h: 45 falls short.
+    let runs: Vec<SpeedRun> = planned.iter().zip(pattern).map(|(s, p)| speed_run(s.index, s.entry_kmh, p)).collect();
+    assert!(!SpeedSearchResult::new(&outcome(5), runs, Some(50.0)).pass);
+    // Stopped at the first failure, no minimum: passes (the lowest speed passed), and says what
+    // was not run.
+    let runs: Vec<SpeedRun> =
+        planned[..3].iter().zip(pattern).map(|(s, p)| speed_run(s.index, s.entry_kmh, p)).collect();
+    let r = SpeedSearchResult::new(&outcome(3), runs, None);
+    assert!(r.pass && r.required_entry_kmh == 40.0 && r.max_passing_entry_kmh == Some(45.0));
+    let why = r.stopped_early.as_deref().unwrap();
+    assert!(why.contains("first failure at 50.0 km/h") && why.contains("2 speeds not run (55.0 km/h to 60.0 km/h)"));
+    // The lowest speed fails: no result, the file fails.
+    let r = SpeedSearchResult::new(&outcome(1), vec![speed_run(1, 40.0, false)], None);
+    assert!(r.max_passing_entry_kmh.is_none() && !r.pass && r.verdict.value.is_nan());
+    assert_eq!(r.speed_verdicts()[0].criterion, "40.0 km/h: cone hits");
+}
+
+#[test]
+fn the_iso3888_2_search_finds_the_highest_entry_speed_before_the_first_failure() {
+    let file = Path::new("manoeuvres/iso3888-2.toml");
+    let spec = ManoeuvreSpec::load(file).unwrap();
+    let v = van();
+    let mut runs = Vec::new();
+    let outcome = run_speed_search(&spec, file, &v, |s, course, t| {
+        let m = compute(&v, &course, &t);
+        let run = SpeedRun::new(s, &m, verdicts(&spec.criteria, &m));
+        eprintln!(
+            "{}: measured {:?} km/h, {}, cones {:?}, lift {:.4} m, pass {}",
+            s.label(),
+            run.measured_entry_kmh,
+            run.ending,
+            run.cone_hits.iter().map(|h| h.cone.label()).collect::<Vec<_>>(),
+            run.max_two_wheel_lift_m,
+            run.pass
+        );
+        let pass = run.pass;
+        runs.push(run);
+        Ok(pass)
+    })
+    .unwrap();
+    // Ascending, from the first of the hand-computed 40, 42, ..., 70 km/h, stopping at the first
+    // failure.
+    let by_hand: Vec<f64> = (0..16).map(|i| 40.0 + 2.0 * i as f64).collect();
+    let order: Vec<f64> = runs.iter().map(|r| r.speed.entry_kmh).collect();
+    assert_eq!(outcome.planned.iter().map(|s| s.entry_kmh).collect::<Vec<_>>(), by_hand);
+    assert_eq!(order, by_hand[..order.len()], "{order:?}");
+    assert_eq!(outcome.runs, runs.len());
+    let first_fail = runs.iter().position(|r| !r.pass).expect("the van fails below 70 km/h");
+    assert_eq!(first_fail, runs.len() - 1, "the search stops at its first failure");
+    assert_eq!(outcome.first_failure.map(|s| s.entry_kmh), Some(order[first_fail]));
+    // The entry speed is held to within 1 km/h at the entry (the throttle is released there).
+    assert!(runs.iter().all(|r| r.measured_entry_kmh.is_some_and(|m| (m - r.speed.entry_kmh).abs() < 1.0)));
+    let result = SpeedSearchResult::new(&outcome, runs, spec.criteria.min_passing_entry_kmh);
+    let best = result.max_passing_entry_kmh.expect("40 km/h passes");
+    assert_eq!(best, order[first_fail] - 2.0);
+    assert!(result.pass && best >= 50.0 && (58.0..=64.0).contains(&best), "result {best} km/h");
+    // Single-speed runs agree: at the result every criterion passes, one step above one fails,
+    // and both equal the search's runs (the runs are independent and deterministic).
+    for (kmh, pass) in [(best, true), (best + 2.0, false)] {
+        let mut one = spec.clone();
+        one.speed.search = None;
+        one.speed.target_kmh = Some(kmh);
+        let (course, t) = run(&one, file, &v).unwrap();
+        let m = compute(&v, &course, &t);
+        let vs = verdicts(&one.criteria, &m);
+        assert_eq!(vs.iter().all(|v| v.pass), pass, "{kmh} km/h: {vs:?}");
+        let r = result.runs.iter().find(|r| r.speed.entry_kmh == kmh).unwrap();
+        assert_eq!((m.cone_hits.len(), m.max_two_wheel_lift_m), (r.cone_hits.len(), r.max_two_wheel_lift_m));
+    }
+}
+
+#[test]
+fn run_and_check_report_the_speed_search_per_speed() {
+    // The shipped search from 58 km/h on: 58, 60, 62 pass, 64 fails (the run above), 66 to 70 not run.
+    let dir = scratch("search-cli");
+    let text = std::fs::read_to_string("manoeuvres/iso3888-2.toml").unwrap();
+    let file = dir.join("search.toml");
+    std::fs::write(&file, text.replace("from_kmh = 40.0", "from_kmh = 58.0")).unwrap();
+    let out = dir.join("out");
+    let o = ridelab(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--no-recording"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("7 speeds planned") && stdout.contains("max passing entry speed 62.0 km/h"), "{stdout}");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(j["max_passing_entry_kmh"], 62.0);
+    assert_eq!(j["first_failure_kmh"], 64.0);
+    assert_eq!(j["pass"], true);
+    assert_eq!(j["verdicts"][0]["criterion"], "max passing entry speed (km/h)");
+    let runs = j["speed_search"].as_array().unwrap();
+    assert_eq!(runs.len(), 4);
+    for (i, r) in runs.iter().enumerate() {
+        assert_eq!(r["entry_kmh"], 58.0 + 2.0 * i as f64);
+        assert_eq!(r["pass"], i < 3);
+        assert!(r["cone_hits"].is_array() && r["two_wheel_lift"].is_boolean() && r["rollover"].is_boolean());
+        let sub = out.join(r["dir"].as_str().unwrap());
+        assert!(sub.join("telemetry.csv").exists() && sub.join("summary.json").exists(), "{}", sub.display());
+    }
+    assert!(j["stopped_early"].as_str().unwrap().contains("3 speeds not run"));
+    // check: a row per speed criterion (the failing speed's in lower case: they do not count),
+    // the result row; JUnit one testcase per speed (skipped when not run) and one for the result.
+    let junit = dir.join("report.xml");
+    let o = ridelab(&["check", file.to_str().unwrap(), "--junit", junit.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{stdout}");
+    assert!(stdout.contains("64.0 km/h: cone hits") && stdout.contains("all 1 criteria pass"), "{stdout}");
+    let row = stdout.lines().find(|l| l.contains("max passing entry speed (km/h)")).unwrap();
+    assert!(row.contains("62.0000") && row.contains("50.0000") && row.ends_with("pass"), "{row}");
+    let xml = std::fs::read_to_string(&junit).unwrap();
+    assert_eq!(xml.matches("<testcase").count(), 8, "{xml}");
+    assert_eq!(xml.matches("<skipped").count(), 3);
+    assert_eq!(xml.matches("<failure").count(), 0);
+    assert!(xml.contains("name=\"entry 64.0 km/h\"><system-out>64.0 km/h: failed cone hits"), "{xml}");
+    // A required 64 km/h is not reached: the file fails on its result alone.
+    let strict = dir.join("strict.toml");
+    std::fs::write(&strict, std::fs::read_to_string(&file).unwrap().replace("= 50.0", "= 64.0")).unwrap();
+    let o = ridelab(&["check", strict.to_str().unwrap(), "--junit", junit.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("1 of 1 criteria failed"));
+    let xml = std::fs::read_to_string(&junit).unwrap();
+    assert!(xml.matches("<failure").count() == 1 && xml.contains("max passing entry speed (km/h) = 62"), "{xml}");
+}
+
+#[test]
+fn bad_speed_searches_name_the_file_and_key() {
+    let dir = scratch("bad-search");
+    let iso = std::fs::read_to_string("manoeuvres/iso3888-2.toml").unwrap();
+    let ride = std::fs::read_to_string("manoeuvres/ride.toml").unwrap();
+    let search = "search = { from_kmh = 40.0, step_kmh = 2.0, to_kmh = 70.0 }";
+    for (name, text, from, to, key) in [
+        ("step0.toml", &iso, "step_kmh = 2.0", "step_kmh = 0.0", "speed.search.step_kmh"),
+        ("stepneg.toml", &iso, "step_kmh = 2.0", "step_kmh = -2.0", "speed.search.step_kmh"),
+        ("backwards.toml", &iso, "to_kmh = 70.0", "to_kmh = 30.0", "speed.search.to_kmh"),
+        ("slow.toml", &iso, "from_kmh = 40.0", "from_kmh = 0.5", "speed.search.from_kmh"),
+        ("fast.toml", &iso, "to_kmh = 70.0", "to_kmh = 300.0", "speed.search.to_kmh"),
+        ("many.toml", &iso, "step_kmh = 2.0", "step_kmh = 0.1", "speed.search"),
+        ("unknown.toml", &iso, "step_kmh", "stp_kmh", "stp_kmh"),
+        ("both.toml", &iso, search, &format!("{search}\ntarget_kmh = 50.0"), "speed.target_kmh"),
+        ("neither.toml", &iso, search, "", "speed.target_kmh"),
+        (
+            "min.toml",
+            &iso,
+            "min_passing_entry_kmh = 50.0",
+            "min_passing_entry_kmh = 80.0",
+            "criteria.min_passing_entry_kmh",
+        ),
+        (
+            "straight.toml",
+            &ride,
+            "target_kmh = 72.0",
+            "search = { from_kmh = 60.0, step_kmh = 2.0, to_kmh = 70.0 }",
+            "speed.search",
+        ),
+        (
+            "nosearch.toml",
+            &ride,
+            "no_two_wheel_lift = true",
+            "no_two_wheel_lift = true\nmin_passing_entry_kmh = 50.0",
+            "criteria.min_passing_entry_kmh",
+        ),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let p = dir.join(name);
+        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+        for cmd in ["run", "check"] {
+            let o = ridelab(&[cmd, p.to_str().unwrap()]);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(!o.status.success() && !err.contains("panicked"), "{err}");
+            assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+            assert!(err.contains(name) && err.contains(key), "`{name}`, `{key}` missing from {err}");
+        }
+    }
+    // A search is one run per speed: `run()` of the library refuses it, naming the key.
+    let file = Path::new("manoeuvres/iso3888-2.toml");
+    let spec = ManoeuvreSpec::load(file).unwrap();
+    let err = run(&spec, file, &van()).unwrap_err().to_string();
+    assert!(err.contains("iso3888-2.toml") && err.contains("speed.search"), "{err}");
 }

@@ -4,7 +4,7 @@ use ridelab::Result;
 use ridelab::curves::CurvesFile;
 use ridelab::error::Error;
 use ridelab::manoeuvre::ManoeuvreSpec;
-use ridelab::metrics::{SeriesResult, SeriesRun, Verdict};
+use ridelab::metrics::{SeriesResult, SeriesRun, SpeedRun, SpeedSearchResult, Verdict};
 use ridelab::vehicle::Vehicle;
 use std::path::PathBuf;
 
@@ -25,39 +25,104 @@ pub struct Args {
     junit: Option<PathBuf>,
 }
 
-/// What one manoeuvre file gave: the verdicts of its run, or the result of its amplitude series.
+/// What one manoeuvre file gave: the verdicts of its run, the result of its amplitude series, or
+/// the result of its entry-speed search.
 enum Outcome {
     Single(Vec<Verdict>),
     Series(SeriesResult),
+    Search(SpeedSearchResult),
+}
+
+/// A row of the table: a verdict, and whether it counts towards the file's verdict. A search's
+/// per-speed rows do not (its failing speed is what the search looks for); its result row does.
+struct Row {
+    verdict: Verdict,
+    counts: bool,
 }
 
 impl Outcome {
-    /// Every verdict; a series' prefixed with their amplitude.
-    fn verdicts(&self) -> Vec<Verdict> {
+    /// Every row; a series' prefixed with their amplitude, a search's with their speed.
+    fn rows(&self) -> Vec<Row> {
+        let counted = |v: Vec<Verdict>| v.into_iter().map(|verdict| Row { verdict, counts: true }).collect();
         match self {
-            Outcome::Single(v) => v.clone(),
-            Outcome::Series(s) => s.verdicts(),
+            Outcome::Single(v) => counted(v.clone()),
+            Outcome::Series(s) => counted(s.verdicts()),
+            Outcome::Search(s) => {
+                let mut rows: Vec<Row> =
+                    s.speed_verdicts().into_iter().map(|verdict| Row { verdict, counts: false }).collect();
+                rows.push(Row { verdict: s.verdict.clone(), counts: true });
+                rows
+            }
         }
     }
 }
 
-/// A JUnit testcase: its name, and the failure or skip message.
+/// A JUnit testcase: its name, the failure or skip message, and what to show as its output.
 struct TestCase {
     name: String,
     failure: Option<String>,
     skipped: Option<String>,
+    out: Option<String>,
+}
+
+/// How one speed of a search went, in a line: pass, or the criteria that failed and the cones hit.
+fn speed_report(r: &SpeedRun, message: impl Fn(&Verdict) -> String) -> String {
+    if r.pass {
+        return format!("{}: every criterion passed", r.speed.label());
+    }
+    let failed: Vec<String> = r.verdicts.iter().filter(|v| !v.pass).map(message).collect();
+    let cones: Vec<String> = r.cone_hits.iter().map(|h| h.cone.label()).collect();
+    let cones = if cones.is_empty() { String::new() } else { format!("; cones hit: {}", cones.join(", ")) };
+    format!("{}: failed {}{cones}", r.speed.label(), failed.join("; "))
 }
 
 /// The JUnit testcases of a file: one per criterion of a single run; one per amplitude of a
 /// series (failing with the criteria that failed there), and a skipped one per amplitude a
-/// rollover kept from being run.
+/// rollover kept from being run; one per speed of a search (never failing: what failed at a
+/// speed is in its `system-out`), a skipped one per speed above the first failure not run, and
+/// the result, failing when it falls short of the required speed.
 fn test_cases(outcome: &Outcome) -> Vec<TestCase> {
     let message = |v: &Verdict| format!("{} = {} (limit {})", v.criterion, v.value, v.limit);
     match outcome {
         Outcome::Single(verdicts) => verdicts
             .iter()
-            .map(|v| TestCase { name: v.criterion.clone(), failure: (!v.pass).then(|| message(v)), skipped: None })
+            .map(|v| TestCase {
+                name: v.criterion.clone(),
+                failure: (!v.pass).then(|| message(v)),
+                skipped: None,
+                out: None,
+            })
             .collect(),
+        Outcome::Search(s) => {
+            let mut cases: Vec<TestCase> = s
+                .runs
+                .iter()
+                .map(|r| TestCase {
+                    name: format!("entry {}", r.speed.label()),
+                    failure: None,
+                    skipped: None,
+                    out: Some(speed_report(r, message)),
+                })
+                .collect();
+            let at = s.first_failure_kmh.map_or_else(String::new, |v| format!(" ({v:.1} km/h)"));
+            for speed in &s.planned[s.runs.len()..] {
+                let why = format!("not run: the search stopped at its first failure{at}");
+                cases.push(TestCase {
+                    name: format!("entry {}", speed.label()),
+                    failure: None,
+                    skipped: Some(why),
+                    out: None,
+                });
+            }
+            let v = &s.verdict;
+            cases.push(TestCase {
+                name: v.criterion.clone(),
+                failure: (!v.pass).then(|| message(v)),
+                skipped: None,
+                out: None,
+            });
+            cases
+        }
         Outcome::Series(s) => {
             let mut cases: Vec<TestCase> = s
                 .runs
@@ -68,6 +133,7 @@ fn test_cases(outcome: &Outcome) -> Vec<TestCase> {
                         name: format!("amplitude {}", r.amplitude.label()),
                         failure: (!failed.is_empty()).then(|| failed.join("; ")),
                         skipped: None,
+                        out: None,
                     }
                 })
                 .collect();
@@ -82,6 +148,7 @@ fn test_cases(outcome: &Outcome) -> Vec<TestCase> {
                     name: format!("amplitude {}", a.label()),
                     failure: None,
                     skipped: Some(why.clone()),
+                    out: None,
                 });
             }
             cases
@@ -102,7 +169,17 @@ pub fn run(a: Args) -> Result<()> {
     for file in &a.manoeuvres {
         let started = std::time::Instant::now();
         let spec = ManoeuvreSpec::load(file)?;
-        let outcome = if spec.series().is_some() {
+        let outcome = if spec.speed.search.is_some() {
+            let mut runs = Vec::new();
+            let search = ridelab::manoeuvre::run_speed_search(&spec, file, &vehicle, |speed, course, telemetry| {
+                let metrics = ridelab::metrics::compute(&vehicle, &course, &telemetry);
+                let run = SpeedRun::new(speed, &metrics, ridelab::metrics::verdicts(&spec.criteria, &metrics));
+                let pass = run.pass;
+                runs.push(run);
+                Ok(pass)
+            })?;
+            Outcome::Search(SpeedSearchResult::new(&search, runs, spec.criteria.min_passing_entry_kmh))
+        } else if spec.series().is_some() {
             let mut runs = Vec::new();
             let series = ridelab::manoeuvre::run_series(&spec, file, &vehicle, |amp, course, telemetry| {
                 let metrics = ridelab::metrics::compute(&vehicle, &course, &telemetry);
@@ -118,26 +195,40 @@ pub fn run(a: Args) -> Result<()> {
         };
         results.push((file.display().to_string(), outcome, started.elapsed().as_secs_f64()));
     }
-    let width = results.iter().flat_map(|(_, o, _)| o.verdicts()).map(|v| v.criterion.len()).max().unwrap_or(0).max(28);
+    let width =
+        results.iter().flat_map(|(_, o, _)| o.rows()).map(|r| r.verdict.criterion.len()).max().unwrap_or(0).max(28);
     println!("{:<34} {:<width$} {:>12} {:>12}  result", "manoeuvre", "criterion", "value", "limit");
     let mut failures = 0;
     let mut total = 0;
     for (file, outcome, _) in &results {
-        for v in outcome.verdicts() {
-            total += 1;
-            failures += usize::from(!v.pass);
-            println!(
-                "{file:<34} {:<width$} {:>12.4} {:>12.4}  {}",
-                v.criterion,
-                v.value,
-                v.limit,
-                if v.pass { "pass" } else { "FAIL" }
-            );
+        for Row { verdict: v, counts } in outcome.rows() {
+            if counts {
+                total += 1;
+                failures += usize::from(!v.pass);
+            }
+            // A search's per-speed rows say how each speed went in lower case: they do not count.
+            let result = match (v.pass, counts) {
+                (true, _) => "pass",
+                (false, true) => "FAIL",
+                (false, false) => "fail",
+            };
+            println!("{file:<34} {:<width$} {:>12.4} {:>12.4}  {result}", v.criterion, v.value, v.limit);
         }
-        if let Outcome::Series(s) = outcome
-            && let Some(why) = &s.stopped_early
-        {
-            println!("{file:<34} series stopped early: {why}");
+        match outcome {
+            Outcome::Series(s) => {
+                if let Some(why) = &s.stopped_early {
+                    println!("{file:<34} series stopped early: {why}");
+                }
+            }
+            Outcome::Search(s) => {
+                let result = s.max_passing_entry_kmh.map_or_else(|| "none".to_string(), |v| format!("{v:.1} km/h"));
+                let failure = s.first_failure_kmh.map_or_else(
+                    || "every speed passed".to_string(),
+                    |v| format!("first failure {v:.1} km/h (per-speed rows do not count)"),
+                );
+                println!("{file:<34} speed search: max passing entry speed {result}; {failure}");
+            }
+            Outcome::Single(_) => {}
         }
     }
     if let Some(path) = &a.junit {
@@ -165,6 +256,9 @@ pub fn run(a: Args) -> Result<()> {
                 }
                 if let Some(m) = &c.skipped {
                     x += &format!("<skipped message=\"{}\"/>", xml_escape(m));
+                }
+                if let Some(m) = &c.out {
+                    x += &format!("<system-out>{}</system-out>", xml_escape(m));
                 }
                 x += "</testcase>\n";
             }

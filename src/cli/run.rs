@@ -1,9 +1,12 @@
-//! `ridelab run`: one manoeuvre with the full vehicle, or every amplitude of an FMVSS 126 series.
+//! `ridelab run`: one manoeuvre with the full vehicle, every amplitude of an FMVSS 126 series, or
+//! every entry speed of an ISO 3888 speed search.
 
 use ridelab::Result;
 use ridelab::curves::CurvesFile;
-use ridelab::manoeuvre::ManoeuvreSpec;
-use ridelab::metrics::{Metrics, SeriesResult, SeriesRun, StepResponse, Verdict};
+use ridelab::manoeuvre::{Course, ManoeuvreSpec, Telemetry};
+use ridelab::metrics::{Metrics, SeriesResult, SeriesRun, SpeedRun, SpeedSearchResult, StepResponse, Verdict};
+use ridelab::recording::Recording;
+use ridelab::road::RoadSurface;
 use ridelab::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
 
@@ -42,6 +45,9 @@ pub fn run(a: Args) -> Result<()> {
     let out = a.out.clone().unwrap_or_else(|| ridelab::manoeuvre::default_out(&a.manoeuvre));
     if spec.series().is_some() {
         return run_series(&a, &spec, &vehicle, &out, started);
+    }
+    if spec.speed.search.is_some() {
+        return run_search(&a, &spec, &vehicle, &out, started);
     }
     let (course, telemetry) = ridelab::manoeuvre::run(&spec, &a.manoeuvre, &vehicle)?;
     let metrics = ridelab::metrics::compute(&vehicle, &course, &telemetry);
@@ -138,31 +144,16 @@ fn run_series(
 ) -> Result<()> {
     let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
     let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
-    let rec = if a.no_recording {
-        None
-    } else {
-        Some(ridelab::recording::Recording::create(&out.join("recording.rrd"), "ridelab run")?)
-    };
+    let rec = if a.no_recording { None } else { Some(Recording::create(&out.join("recording.rrd"), "ridelab run")?) };
     let inputs = serde_json::json!({
         "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
     });
     let mut runs = Vec::new();
     let outcome = ridelab::manoeuvre::run_series(spec, &a.manoeuvre, vehicle, |amp, course, telemetry| {
-        let run_started = std::time::Instant::now();
-        let dir = out.join(amp.dir_name());
-        let metrics = ridelab::metrics::compute(vehicle, &course, &telemetry);
-        let verdicts = ridelab::metrics::verdicts(&spec.criteria, &metrics);
-        let every = (1.0 / (a.telemetry_rate_hz * telemetry.dt_s)).round().max(1.0) as usize;
-        ridelab::output::write_telemetry(&dir.join("telemetry.csv"), &telemetry, every)?;
-        ridelab::output::write_figures(&dir, &course, &telemetry, &metrics)?;
-        if let Some(rec) = &rec {
-            let prefix = format!("{name}/{}", amp.dir_name());
-            rec.log_run(&prefix, vehicle, &road, (&course, &telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
-        }
         let mut one = inputs.clone();
         one["amplitude"] = serde_json::json!(amp);
-        let wall = run_started.elapsed().as_secs_f64();
-        ridelab::output::write_summary(&dir.join("summary.json"), one, &metrics, &verdicts, wall)?;
+        let sub = Sub { dir: &amp.dir_name(), name: &name, road: &road, rec: rec.as_ref(), inputs: one };
+        let (metrics, verdicts) = write_run(a, spec, vehicle, out, sub, &course, &telemetry)?;
         runs.push(SeriesRun::new(amp, &metrics, verdicts));
         Ok(())
     })?;
@@ -182,6 +173,129 @@ fn run_series(
     print_series(&series);
     println!("wrote {} (one sub-directory per amplitude)", out.display());
     Ok(())
+}
+
+/// Where one run of a series or search goes: its sub-directory, the manoeuvre's name, road and
+/// recording, and the inputs for its `summary.json`.
+struct Sub<'a> {
+    dir: &'a str,
+    name: &'a str,
+    road: &'a RoadSurface,
+    rec: Option<&'a Recording>,
+    inputs: serde_json::Value,
+}
+
+/// One run of a series or search: its metrics and verdicts, and its outputs (summary.json,
+/// telemetry.csv, figures) in `out/<sub.dir>/`, its recording under `<name>/<sub.dir>/`.
+fn write_run(
+    a: &Args,
+    spec: &ManoeuvreSpec,
+    vehicle: &Vehicle,
+    out: &Path,
+    sub: Sub,
+    course: &Course,
+    telemetry: &Telemetry,
+) -> Result<(Metrics, Vec<Verdict>)> {
+    let started = std::time::Instant::now();
+    let dir = out.join(sub.dir);
+    let metrics = ridelab::metrics::compute(vehicle, course, telemetry);
+    let verdicts = ridelab::metrics::verdicts(&spec.criteria, &metrics);
+    let every = (1.0 / (a.telemetry_rate_hz * telemetry.dt_s)).round().max(1.0) as usize;
+    ridelab::output::write_telemetry(&dir.join("telemetry.csv"), telemetry, every)?;
+    ridelab::output::write_figures(&dir, course, telemetry, &metrics)?;
+    if let Some(rec) = sub.rec {
+        let prefix = format!("{}/{}", sub.name, sub.dir);
+        rec.log_run(&prefix, vehicle, sub.road, (course, telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
+    }
+    let wall = started.elapsed().as_secs_f64();
+    ridelab::output::write_summary(&dir.join("summary.json"), sub.inputs, &metrics, &verdicts, wall)?;
+    Ok((metrics, verdicts))
+}
+
+/// An ISO 3888 entry-speed search: the speeds in ascending order until the first failure (or
+/// all of them with `continue_after_failure`), each run's outputs in its sub-directory
+/// `NN_<speed>kmh/`, every run in the one recording.rrd under `<manoeuvre>/NN_<speed>kmh/`, and
+/// the search's summary.json on top.
+fn run_search(
+    a: &Args,
+    spec: &ManoeuvreSpec,
+    vehicle: &Vehicle,
+    out: &Path,
+    started: std::time::Instant,
+) -> Result<()> {
+    let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+    let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
+    let rec = if a.no_recording { None } else { Some(Recording::create(&out.join("recording.rrd"), "ridelab run")?) };
+    let inputs = serde_json::json!({
+        "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
+    });
+    let mut runs = Vec::new();
+    let outcome = ridelab::manoeuvre::run_speed_search(spec, &a.manoeuvre, vehicle, |speed, course, telemetry| {
+        let mut one = inputs.clone();
+        one["entry_speed"] = serde_json::json!(speed);
+        let sub = Sub { dir: &speed.dir_name(), name: &name, road: &road, rec: rec.as_ref(), inputs: one };
+        let (metrics, verdicts) = write_run(a, spec, vehicle, out, sub, &course, &telemetry)?;
+        let run = SpeedRun::new(speed, &metrics, verdicts);
+        let pass = run.pass;
+        runs.push(run);
+        Ok(pass)
+    })?;
+    if let Some(rec) = rec {
+        rec.finish()?;
+    }
+    let search = SpeedSearchResult::new(&outcome, runs, spec.criteria.min_passing_entry_kmh);
+    let wall = started.elapsed().as_secs_f64();
+    ridelab::output::write_search_summary(&out.join("summary.json"), inputs, &search, wall)?;
+    println!(
+        "{} ({}): entry-speed search, {} speeds planned ({} to {})",
+        spec.name,
+        a.manoeuvre.display(),
+        search.planned.len(),
+        search.planned[0].label(),
+        search.planned[search.planned.len() - 1].label()
+    );
+    print_search(&search);
+    println!("wrote {} (one sub-directory per speed)", out.display());
+    Ok(())
+}
+
+/// One row per speed: measured entry speed, ending, two-wheel lift, the verdict and the cones
+/// hit; then the result against the required speed.
+fn print_search(s: &SpeedSearchResult) {
+    println!("  {:<11} {:>12} {:<11} {:>9} {:>8}  result", "entry speed", "measured", "ending", "lift (m)", "roll");
+    for r in &s.runs {
+        let measured = r.measured_entry_kmh.map_or_else(|| "-".to_string(), |v| format!("{v:.1} km/h"));
+        let mut result = if r.pass { "pass".to_string() } else { format!("fail ({})", r.failed().join(", ")) };
+        if !r.cone_hits.is_empty() {
+            let cones: Vec<String> = r.cone_hits.iter().map(|h| h.cone.label()).collect();
+            result += &format!("; cones hit: {}", cones.join(", "));
+        }
+        println!(
+            "  {:<11} {:>12} {:<11} {:>9.4} {:>4.1} deg  {}",
+            r.speed.label(),
+            measured,
+            r.ending,
+            r.max_two_wheel_lift_m,
+            r.max_abs_roll_deg,
+            result
+        );
+    }
+    if let Some(why) = &s.stopped_early {
+        println!("search stopped: {why}");
+    }
+    if !s.passing_above_failure_kmh.is_empty() {
+        let above: Vec<String> = s.passing_above_failure_kmh.iter().map(|v| format!("{v:.1}")).collect();
+        println!("passed again above the first failure at {} km/h (not counted)", above.join(", "));
+    }
+    if s.first_failure_kmh.is_none() {
+        println!("every speed passed: the limit lies above the search's last speed");
+    }
+    let result = s.max_passing_entry_kmh.map_or_else(|| "none".to_string(), |v| format!("{v:.1} km/h"));
+    println!(
+        "max passing entry speed {result} (required {:.1} km/h): {}",
+        s.required_entry_kmh,
+        if s.pass { "pass" } else { "FAIL" }
+    );
 }
 
 /// One row per amplitude: ending, the FMVSS 126 measures, two-wheel lift, and the verdict with
