@@ -195,7 +195,7 @@ pub enum SteeringSpec {
         frequency_hz: f64,
         /// Dwell (s).
         dwell_s: f64,
-        /// The FMVSS 126 amplitude series (S7.9.3, S7.9.4): one run per amplitude.
+        /// The FMVSS 126 amplitude series (S7.9.3, S7.9.4): one run per amplitude and direction.
         series: Option<AmplitudeSeries>,
     },
     /// NHTSA fishhook with roll-rate dwell.
@@ -228,9 +228,43 @@ pub struct Amplitude {
     pub max_deg: Option<f64>,
 }
 
+/// Direction of a sine with dwell's first half-wave (FMVSS 126 S7.9: one series steering
+/// counter-clockwise, to the left, first and one clockwise, to the right, first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SteerDirection {
+    /// Counter-clockwise first: positive handwheel angle (ISO 8855).
+    Left,
+    /// Clockwise first: the mirrored input, negative handwheel angle.
+    Right,
+}
+
+impl SteerDirection {
+    /// Sign of the first half-wave's handwheel angle: +1 left, -1 right.
+    pub fn sign(self) -> f64 {
+        match self {
+            SteerDirection::Left => 1.0,
+            SteerDirection::Right => -1.0,
+        }
+    }
+
+    /// `left` or `right`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SteerDirection::Left => "left",
+            SteerDirection::Right => "right",
+        }
+    }
+}
+
+fn both_directions() -> Vec<SteerDirection> {
+    vec![SteerDirection::Left, SteerDirection::Right]
+}
+
 /// An amplitude series in multiples of delta_0.3g (FMVSS 126 S7.9.3-S7.9.4): from
 /// `from_sis_multiple` in steps of `step_sis_multiple` up to the final amplitude, the larger of
-/// `to_sis_multiple` delta_0.3g and `min_last_deg`, capped at the amplitude's `max_deg`.
+/// `to_sis_multiple` delta_0.3g and `min_last_deg`, capped at the amplitude's `max_deg`; once
+/// per steering direction, in the order given (S7.9: both, left first, by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AmplitudeSeries {
@@ -243,55 +277,76 @@ pub struct AmplitudeSeries {
     /// The last amplitude is at least this (deg; the standard's 270).
     #[serde(default)]
     pub min_last_deg: f64,
+    /// The directions of the first half-wave, one series each, run in this order.
+    #[serde(default = "both_directions")]
+    pub directions: Vec<SteerDirection>,
 }
 
 /// Most runs one series may ask for.
 pub const MAX_SERIES_RUNS: usize = 100;
 
-/// One amplitude of a series.
+/// One amplitude of a series in one steering direction.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SeriesAmplitude {
-    /// Position in the series, from 1.
+    /// Direction of the first half-wave.
+    pub direction: SteerDirection,
+    /// Position in the direction's series, from 1.
     pub index: usize,
     /// Amplitude as a multiple of delta_0.3g.
     pub sis_multiple: f64,
-    /// Handwheel amplitude (deg).
+    /// Handwheel amplitude (deg), its magnitude; the handwheel's first half-wave has the
+    /// direction's sign.
     pub amplitude_deg: f64,
 }
 
 impl SeriesAmplitude {
-    /// A label for tables: `1.5 x (31.0 deg)`, `6.25 x (300.0 deg)`.
+    /// A label for tables: `left 1.5 x (31.0 deg)`, `right 6.25 x (300.0 deg)`.
     pub fn label(&self) -> String {
         let k = self.sis_multiple;
         let k = if ((k * 10.0).round() - k * 10.0).abs() < 1e-6 { format!("{k:.1}") } else { format!("{k:.2}") };
-        format!("{k} x ({:.1} deg)", self.amplitude_deg)
+        format!("{} {k} x ({:.1} deg)", self.direction.name(), self.amplitude_deg)
     }
 
-    /// The run's output sub-directory: `01_31.0deg`.
+    /// The run's output sub-directory: `left_01_31.0deg`.
     pub fn dir_name(&self) -> String {
-        format!("{:02}_{:.1}deg", self.index, self.amplitude_deg)
+        format!("{}_{:02}_{:.1}deg", self.direction.name(), self.index, self.amplitude_deg)
+    }
+
+    /// The signed handwheel amplitude (deg): positive left first, negative right first.
+    pub fn signed_deg(&self) -> f64 {
+        self.direction.sign() * self.amplitude_deg
     }
 }
 
 impl AmplitudeSeries {
     /// The amplitudes of the series for `delta_0_3g_deg`, in the order they are run, capped at
-    /// `cap_deg`: `k_i = from + i step` while `k_i delta` lies below the final amplitude
-    /// `min(max(to delta, min_last_deg), cap)`, then the final amplitude itself (S7.9.4: the last
-    /// run is that amplitude even when it is not a whole step).
+    /// `cap_deg`: for each direction, `k_i = from + i step` while `k_i delta` lies below the
+    /// final amplitude `min(max(to delta, min_last_deg), cap)`, then the final amplitude itself
+    /// (S7.9.4: the last run is that amplitude even when it is not a whole step).
     pub fn amplitudes(&self, delta_0_3g_deg: f64, cap_deg: Option<f64>) -> Vec<SeriesAmplitude> {
         let last = (self.to_sis_multiple * delta_0_3g_deg).max(self.min_last_deg).min(cap_deg.unwrap_or(f64::INFINITY));
         let tol = 1e-9 * last.abs().max(1.0);
-        let mut out = Vec::new();
+        let mut one = Vec::new();
         for i in 0.. {
             let k = self.from_sis_multiple + i as f64 * self.step_sis_multiple;
             let deg = k * delta_0_3g_deg;
-            if deg >= last - tol || out.len() > MAX_SERIES_RUNS {
+            if deg >= last - tol || one.len() > MAX_SERIES_RUNS {
                 break;
             }
-            out.push(SeriesAmplitude { index: out.len() + 1, sis_multiple: k, amplitude_deg: deg });
+            one.push((k, deg));
         }
-        out.push(SeriesAmplitude { index: out.len() + 1, sis_multiple: last / delta_0_3g_deg, amplitude_deg: last });
-        out
+        one.push((last / delta_0_3g_deg, last));
+        self.directions
+            .iter()
+            .flat_map(|&direction| {
+                one.iter().enumerate().map(move |(i, &(sis_multiple, amplitude_deg))| SeriesAmplitude {
+                    direction,
+                    index: i + 1,
+                    sis_multiple,
+                    amplitude_deg,
+                })
+            })
+            .collect()
     }
 }
 
@@ -617,6 +672,14 @@ impl ManoeuvreSpec {
             }
             if let Some(cap) = amplitude.max_deg {
                 check_positive(f, "steering.amplitude.max_deg", cap)?;
+            }
+            let d = &series.directions;
+            if d.is_empty() || (d.len() == 2 && d[0] == d[1]) || d.len() > 2 {
+                return Err(Error::input(
+                    f,
+                    format!("{key}.directions"),
+                    "give \"left\", \"right\" or both, each once (FMVSS 126 S7.9 runs both)",
+                ));
             }
         }
         Ok(())
@@ -1008,7 +1071,7 @@ pub fn series_plan(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Re
         amplitude.sis_file.as_ref().ok_or_else(|| Error::input(file, "steering.amplitude", "needs `sis_file`"))?;
     let delta = delta_0_3g_deg(sis, file, vehicle)?;
     let amplitudes = series.amplitudes(delta, amplitude.max_deg);
-    if amplitudes.len() > MAX_SERIES_RUNS {
+    if amplitudes.len() > MAX_SERIES_RUNS * series.directions.len() {
         return Err(Error::input(
             file,
             "steering.series",
@@ -1018,7 +1081,8 @@ pub fn series_plan(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Re
     Ok(Some(SeriesPlan { delta_0_3g_deg: delta, amplitudes }))
 }
 
-/// One run of a series at amplitude `a`: the spec with `a` as its fixed amplitude.
+/// One run of a series at amplitude `a`: the spec with `a` as its fixed amplitude, negated (the
+/// mirrored input) for a right-first run.
 pub fn run_amplitude(
     spec: &ManoeuvreSpec,
     file: &FsPath,
@@ -1027,7 +1091,7 @@ pub fn run_amplitude(
 ) -> Result<(Course, Telemetry)> {
     let mut one = spec.clone();
     if let Some(SteeringSpec::SineWithDwell { amplitude, series, .. }) = &mut one.steering {
-        *amplitude = Amplitude { deg: Some(a.amplitude_deg), sis_multiple: None, sis_file: None, max_deg: None };
+        *amplitude = Amplitude { deg: Some(a.signed_deg()), sis_multiple: None, sis_file: None, max_deg: None };
         *series = None;
     }
     let (course, mut t) = run(&one, file, vehicle)?;
@@ -1042,12 +1106,14 @@ pub struct SeriesOutcome {
     pub plan: SeriesPlan,
     /// How many of the planned amplitudes were run.
     pub runs: usize,
-    /// The amplitude whose run ended in a rollover, which stopped the series.
-    pub stopped_by_rollover: Option<SeriesAmplitude>,
+    /// The amplitudes whose runs ended in a rollover, which stopped their direction's series (at
+    /// most one per direction).
+    pub stopped_by_rollover: Vec<SeriesAmplitude>,
 }
 
-/// Runs `spec`'s amplitude series in order, handing each run to `each`; a rollover ends the
-/// series (the runs above it are not made, as on a test track). Errors without a series.
+/// Runs `spec`'s amplitude series in order, one direction after the other, handing each run to
+/// `each`; a rollover ends that direction's series (the runs above it are not made, as on a test
+/// track), and the next direction's series still runs. Errors without a series.
 pub fn run_series(
     spec: &ManoeuvreSpec,
     file: &FsPath,
@@ -1056,15 +1122,17 @@ pub fn run_series(
 ) -> Result<SeriesOutcome> {
     let plan = series_plan(spec, file, vehicle)?
         .ok_or_else(|| Error::input(file, "steering.series", "missing: not an amplitude series"))?;
-    let mut outcome = SeriesOutcome { plan: plan.clone(), runs: 0, stopped_by_rollover: None };
+    let mut outcome = SeriesOutcome { plan: plan.clone(), runs: 0, stopped_by_rollover: Vec::new() };
     for a in &plan.amplitudes {
+        if outcome.stopped_by_rollover.iter().any(|r| r.direction == a.direction) {
+            continue;
+        }
         let (course, t) = run_amplitude(spec, file, vehicle, a)?;
         let rolled = t.ending == "rollover";
         outcome.runs += 1;
         each(a, course, t)?;
         if rolled {
-            outcome.stopped_by_rollover = Some(*a);
-            break;
+            outcome.stopped_by_rollover.push(*a);
         }
     }
     Ok(outcome)

@@ -5,7 +5,9 @@
 
 use crate::comfort::{Weighting, rms, weight_frequency_domain};
 use crate::driver::{Path, SteeringRobot};
-use crate::manoeuvre::{Cone, Course, Criteria, SearchOutcome, SearchSpeed, SeriesAmplitude, SeriesOutcome, Telemetry};
+use crate::manoeuvre::{
+    Cone, Course, Criteria, SearchOutcome, SearchSpeed, SeriesAmplitude, SeriesOutcome, SteerDirection, Telemetry,
+};
 use crate::signal::welch_psd;
 use crate::sim::VehicleState;
 use crate::vehicle::{GRAVITY_M_S2, Vehicle};
@@ -217,7 +219,8 @@ pub fn step_response(t: &Telemetry) -> Option<StepResponse> {
 
 /// FMVSS 126 (S5.2) measures: yaw rate 1.00 s and 1.75 s after completion of steer as a share
 /// of the peak yaw rate after the steering reversal, and lateral displacement of the CoG 1.07 s
-/// after the beginning of steer.
+/// after the beginning of steer. Every measure is taken in the direction of the first steer, so
+/// a right-first (mirrored) run gives the same values as a left-first one.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Fmvss126 {
     /// Peak yaw rate after the reversal (deg/s).
@@ -226,7 +229,8 @@ pub struct Fmvss126 {
     pub yaw_rate_ratio_1_00_s: f64,
     /// Yaw-rate ratio 1.75 s after completion of steer (limit 0.20).
     pub yaw_rate_ratio_1_75_s: f64,
-    /// Lateral displacement 1.07 s after beginning of steer (m, limit >= 1.83 for <= 3500 kg).
+    /// Lateral displacement 1.07 s after beginning of steer, in the direction of the first steer
+    /// (m, limit >= 1.83 for <= 3500 kg; negative when the vehicle moved the other way).
     pub lateral_displacement_1_07_s_m: f64,
     /// The responsiveness limit applies to amplitudes of 5 delta_0.3g and more.
     pub responsiveness_applies: bool,
@@ -238,9 +242,14 @@ fn fmvss126(t: &Telemetry) -> Option<Fmvss126> {
     let at = |time: f64| t.states.iter().find(|s| s.t_s >= time);
     let s0 = at(bos)?;
     let r = |s: &crate::sim::VehicleState| s.angular_velocity_body_rad_s[2];
+    // The direction of the first steer: the sign of the input's amplitude (+1 left, -1 right);
+    // without one, the sign of the first clear yaw rate.
+    let first_sign = match t.amplitude_rad.filter(|a| *a != 0.0) {
+        Some(a) => a.signum(),
+        None => t.states.iter().filter(|s| s.t_s > bos).map(r).find(|v| v.abs() > 1e-3)?.signum(),
+    };
     // Peak after the reversal: the largest yaw rate of the reversed sign between the first
     // steering peak and 1 s after completion.
-    let first_sign = t.states.iter().filter(|s| s.t_s > bos).map(r).find(|v| v.abs() > 1e-3)?.signum();
     let peak =
         t.states.iter().filter(|s| s.t_s > bos && s.t_s <= cos + 1.0).map(|s| -first_sign * r(s)).fold(0.0, f64::max);
     if peak <= 0.0 {
@@ -250,12 +259,13 @@ fn fmvss126(t: &Telemetry) -> Option<Fmvss126> {
     let s1 = at(bos + 1.07)?;
     let yaw0 = s0.roll_pitch_yaw_rad[2];
     let (dx, dy) = (s1.position_m[0] - s0.position_m[0], s1.position_m[1] - s0.position_m[1]);
+    // To the left of the initial heading, then in the direction of the first steer.
     let lateral = -yaw0.sin() * dx + yaw0.cos() * dy;
     Some(Fmvss126 {
         peak_yaw_rate_deg_s: peak.to_degrees(),
         yaw_rate_ratio_1_00_s: ratio(1.0)?,
         yaw_rate_ratio_1_75_s: ratio(1.75)?,
-        lateral_displacement_1_07_s_m: lateral.abs(),
+        lateral_displacement_1_07_s_m: first_sign * lateral,
         responsiveness_applies: t.amplitude_multiple.is_some_and(|k| k >= 5.0),
     })
 }
@@ -531,7 +541,8 @@ impl SeriesRun {
     }
 }
 
-/// An FMVSS 126 amplitude series: every run made, in order, and the verdict over all of them.
+/// An FMVSS 126 amplitude series in one or both steering directions: every run made, in order,
+/// and the verdict over all of them.
 #[derive(Debug, Clone, Serialize)]
 pub struct SeriesResult {
     /// delta_0.3g (deg).
@@ -540,9 +551,9 @@ pub struct SeriesResult {
     pub planned: Vec<SeriesAmplitude>,
     /// The runs made.
     pub runs: Vec<SeriesRun>,
-    /// Why the series stopped before its last amplitude, if it did.
+    /// Why a direction's series stopped before its last amplitude, if one did.
     pub stopped_early: Option<String>,
-    /// The conjunction of every run's verdicts.
+    /// The conjunction of every run's verdicts, over both directions.
     pub pass: bool,
 }
 
@@ -550,24 +561,50 @@ impl SeriesResult {
     /// The result of `outcome` with its `runs`.
     pub fn new(outcome: &SeriesOutcome, runs: Vec<SeriesRun>) -> SeriesResult {
         let planned = &outcome.plan.amplitudes;
-        let stopped_early = outcome.stopped_by_rollover.filter(|_| runs.len() < planned.len()).map(|a| {
-            let rest = &planned[runs.len()..];
-            format!(
-                "rollover at {}: {} amplitude{} not run ({} to {})",
-                a.label(),
-                rest.len(),
-                if rest.len() == 1 { "" } else { "s" },
-                rest[0].label(),
-                rest[rest.len() - 1].label()
-            )
-        });
+        let reasons: Vec<String> = outcome
+            .stopped_by_rollover
+            .iter()
+            .filter_map(|a| {
+                let rest: Vec<&SeriesAmplitude> =
+                    planned.iter().filter(|p| p.direction == a.direction && p.index > a.index).collect();
+                let (first, last) = (rest.first()?, rest.last()?);
+                Some(format!(
+                    "rollover at {}: {} amplitude{} not run ({} to {})",
+                    a.label(),
+                    rest.len(),
+                    if rest.len() == 1 { "" } else { "s" },
+                    first.label(),
+                    last.label()
+                ))
+            })
+            .collect();
         SeriesResult {
             delta_0_3g_deg: outcome.plan.delta_0_3g_deg,
             planned: planned.clone(),
             pass: runs.iter().all(|r| r.pass),
             runs,
-            stopped_early,
+            stopped_early: (!reasons.is_empty()).then(|| reasons.join("; ")),
         }
+    }
+
+    /// The planned amplitudes that were not run (above a rollover in their direction).
+    pub fn not_run(&self) -> Vec<SeriesAmplitude> {
+        let ran = |p: &SeriesAmplitude| {
+            self.runs.iter().any(|r| r.amplitude.direction == p.direction && r.amplitude.index == p.index)
+        };
+        self.planned.iter().filter(|p| !ran(p)).copied().collect()
+    }
+
+    /// The verdict of each direction's series run, in run order: the conjunction of its runs.
+    pub fn pass_by_direction(&self) -> Vec<(SteerDirection, bool)> {
+        let mut out: Vec<(SteerDirection, bool)> = Vec::new();
+        for r in &self.runs {
+            match out.iter_mut().find(|(d, _)| *d == r.amplitude.direction) {
+                Some((_, pass)) => *pass &= r.pass,
+                None => out.push((r.amplitude.direction, r.pass)),
+            }
+        }
+        out
     }
 
     /// Every verdict of the series, each criterion prefixed with its amplitude.

@@ -1,13 +1,14 @@
 //! Manoeuvre runs of the full vehicle: course geometry from ISO 3888-1 by hand, a straight ride
 //! run (Parseval check of the PSDs), rollover handled as a result, bad manoeuvre files; ISO 7401
 //! step-response measures against an analytic second-order response and the single-track model;
-//! the FMVSS 126 amplitude series against the amplitudes of S7.9 worked by hand; the ISO 3888
-//! entry-speed search against its speeds worked by hand and single-speed runs.
+//! the FMVSS 126 amplitude series against the amplitudes of S7.9 worked by hand, right first
+//! against left first on the symmetric van; the ISO 3888 entry-speed search against its speeds
+//! worked by hand and single-speed runs.
 
 use ridelab::driver::SteeringRobot;
 use ridelab::manoeuvre::{
-    AmplitudeSeries, ManoeuvreSpec, SearchOutcome, SearchSpeed, SpeedSearch, SteeringSpec, Telemetry, run, run_series,
-    run_speed_search,
+    AmplitudeSeries, ManoeuvreSpec, SearchOutcome, SearchSpeed, SpeedSearch, SteerDirection, SteeringSpec, Telemetry,
+    run, run_series, run_speed_search,
 };
 use ridelab::metrics::{
     SeriesResult, SeriesRun, SpeedRun, SpeedSearchResult, Verdict, body_point_accel_m_s2, compute, step_response,
@@ -422,8 +423,13 @@ fn step_steer_response_times_are_plausible_and_the_gain_is_near_the_single_track
 fn fmvss126_series_amplitudes_follow_s7_9() {
     // S7.9.3-S7.9.4: from 1.5 A in steps of 0.5 A to the larger of 6.5 A and 270 deg, the last
     // run at that amplitude; 300 deg at most.
-    let s =
-        AmplitudeSeries { from_sis_multiple: 1.5, step_sis_multiple: 0.5, to_sis_multiple: 6.5, min_last_deg: 270.0 };
+    let s = AmplitudeSeries {
+        from_sis_multiple: 1.5,
+        step_sis_multiple: 0.5,
+        to_sis_multiple: 6.5,
+        min_last_deg: 270.0,
+        directions: vec![SteerDirection::Left],
+    };
     let deg = |d: f64| -> Vec<f64> { s.amplitudes(d, Some(300.0)).iter().map(|a| a.amplitude_deg).collect() };
     let same = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
     // A = 20 deg: 6.5 A = 130 < 270, steps of 10 deg from 30 reach 270 exactly (13.5 A): 25 runs.
@@ -441,8 +447,26 @@ fn fmvss126_series_amplitudes_follow_s7_9() {
     assert!((a[10].sis_multiple - 6.25).abs() < 1e-12 && a[10].index == 11);
     // A = 50 deg: 6 A = 300 deg is the cap and the last run, not repeated.
     assert!(same(&deg(50.0), &(3..=12).map(|k| 25.0 * k as f64).collect::<Vec<_>>()), "{:?}", deg(50.0));
-    assert_eq!(a[0].label(), "1.5 x (72.0 deg)");
-    assert_eq!(a[10].label(), "6.25 x (300.0 deg)");
+    assert_eq!(a[0].label(), "left 1.5 x (72.0 deg)");
+    assert_eq!(a[10].label(), "left 6.25 x (300.0 deg)");
+    // S7.9: the series once left first, then once right first (the mirrored input), each numbered
+    // from 1.
+    let both = AmplitudeSeries { directions: vec![SteerDirection::Left, SteerDirection::Right], ..s };
+    let b = both.amplitudes(48.0, Some(300.0));
+    assert_eq!(b.len(), 2 * a.len());
+    for (i, x) in b.iter().enumerate() {
+        let (dir, one) =
+            if i < a.len() { (SteerDirection::Left, &a[i]) } else { (SteerDirection::Right, &a[i - a.len()]) };
+        assert_eq!(
+            (x.direction, x.index, x.sis_multiple, x.amplitude_deg),
+            (dir, one.index, one.sis_multiple, one.amplitude_deg)
+        );
+        assert_eq!(x.signed_deg(), dir.sign() * one.amplitude_deg);
+    }
+    assert_eq!(
+        (b[11].label(), b[11].dir_name()),
+        ("right 1.5 x (72.0 deg)".to_string(), "right_01_72.0deg".to_string())
+    );
 }
 
 /// Runs `spec`'s series from the shipped file's directory, judging each run.
@@ -452,7 +476,7 @@ fn series_result(spec: &ManoeuvreSpec, v: &Vehicle) -> (SeriesResult, Vec<f64>) 
     let mut order = Vec::new();
     let outcome = run_series(spec, file, v, |a, course, t| {
         assert_eq!(t.amplitude_multiple, Some(a.sis_multiple));
-        assert!((t.amplitude_rad.unwrap().to_degrees() - a.amplitude_deg).abs() < 1e-9);
+        assert!((t.amplitude_rad.unwrap().to_degrees() - a.signed_deg()).abs() < 1e-9);
         let m = compute(v, &course, &t);
         order.push(a.amplitude_deg);
         runs.push(SeriesRun::new(a, &m, verdicts(&spec.criteria, &m)));
@@ -471,15 +495,33 @@ fn the_sine_with_dwell_series_runs_the_standards_amplitudes_in_order_and_judges_
     let (result, order) = series_result(&spec, &v);
     let d = result.delta_0_3g_deg;
     // By hand: for 20 < A < 20.77 deg, 13 A < 270 deg < 13.5 A, so the series is 1.5 A, 2 A, ...,
-    // 13 A, then 270 deg: 25 amplitudes.
+    // 13 A, then 270 deg: 25 amplitudes, left first and then right first (S7.9).
     assert!(d > 20.0 && d < 20.77, "delta_0.3g {d}");
     let mut by_hand: Vec<f64> = (0..24).map(|i| (1.5 + 0.5 * i as f64) * d).collect();
     by_hand.push(270.0);
-    let planned: Vec<f64> = result.planned.iter().map(|a| a.amplitude_deg).collect();
-    assert_eq!(planned.len(), 25);
-    assert!(planned.iter().zip(&by_hand).all(|(a, b)| (a - b).abs() < 1e-9), "{planned:?}");
-    // Run in order, from the first; the series stops only at a rollover.
-    assert!(!order.is_empty() && order.iter().zip(&by_hand).all(|(a, b)| (a - b).abs() < 1e-9), "{order:?}");
+    assert_eq!(result.planned.len(), 50);
+    let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
+    for (dir, half) in [(SteerDirection::Left, &result.planned[..25]), (SteerDirection::Right, &result.planned[25..])] {
+        assert!(half.iter().all(|a| a.direction == dir));
+        let planned: Vec<f64> = half.iter().map(|a| a.amplitude_deg).collect();
+        assert!(close(&planned, &by_hand), "{dir:?}: {planned:?}");
+        // Each direction runs in order, from its first amplitude, and stops only at a rollover.
+        let runs: Vec<&SeriesRun> = result.runs.iter().filter(|r| r.amplitude.direction == dir).collect();
+        let amplitudes: Vec<f64> = runs.iter().map(|r| r.amplitude.amplitude_deg).collect();
+        assert!(!runs.is_empty() && close(&amplitudes, &by_hand), "{dir:?}: {amplitudes:?}");
+        let last = runs.last().unwrap();
+        assert_eq!(runs.len() < 25, last.rollover, "{dir:?}: the series stops early exactly at a rollover");
+        assert!(runs[..runs.len() - 1].iter().all(|r| !r.rollover));
+        if last.rollover {
+            let why = result.stopped_early.as_deref().unwrap();
+            assert!(why.contains(&format!("rollover at {}", last.amplitude.label())), "{why}");
+        }
+    }
+    // Left first, then right first.
+    let n_left = result.runs.iter().filter(|r| r.amplitude.direction == SteerDirection::Left).count();
+    assert!(result.runs[..n_left].iter().all(|r| r.amplitude.direction == SteerDirection::Left));
+    assert_eq!(order.len(), result.runs.len());
+    assert_eq!(result.not_run().len(), 50 - result.runs.len());
     for r in &result.runs {
         let f = r.fmvss126;
         eprintln!(
@@ -496,36 +538,110 @@ fn the_sine_with_dwell_series_runs_the_standards_amplitudes_in_order_and_judges_
         if r.rollover {
             assert!(!r.pass && r.verdicts.iter().any(|v| v.criterion == "no rollover" && !v.pass));
         } else {
-            // Every completed run has its FMVSS 126 measures; responsiveness from 5 A.
+            // Every completed run has its FMVSS 126 measures; responsiveness from 5 A; the lateral
+            // displacement is in the direction of the first steer, so positive either way.
             let f = r.fmvss126.expect("measures");
             assert_eq!(f.responsiveness_applies, r.amplitude.sis_multiple >= 5.0);
+            assert!(f.lateral_displacement_1_07_s_m > 0.5, "{}", r.amplitude.label());
             let n = r.verdicts.iter().filter(|v| v.criterion.starts_with("FMVSS 126")).count();
             assert_eq!(n, if f.responsiveness_applies { 3 } else { 2 });
         }
     }
-    let last = result.runs.last().unwrap();
-    assert_eq!(result.runs.len() < 25, last.rollover, "the series stops early exactly at a rollover");
-    assert!(result.runs[..result.runs.len() - 1].iter().all(|r| !r.rollover));
-    if last.rollover {
-        let why = result.stopped_early.as_deref().unwrap();
-        assert!(why.contains("rollover at") && why.contains(&last.amplitude.label()), "{why}");
-    }
-    // The verdict is the conjunction over the series.
+    // The verdict is the conjunction over the series, in both directions.
     assert_eq!(result.pass, result.runs.iter().all(|r| r.pass));
+    assert_eq!(result.pass, result.pass_by_direction().iter().all(|(_, p)| *p));
     assert_eq!(result.verdicts().len(), result.runs.iter().map(|r| r.verdicts.len()).sum::<usize>());
     // A shortened series below the first rollover: every run passes, so does the series.
     let mut short = spec.clone();
     if let Some(SteeringSpec::SineWithDwell { series: Some(s), .. }) = &mut short.steering {
-        *s = AmplitudeSeries {
-            from_sis_multiple: 1.5,
-            step_sis_multiple: 0.75,
-            to_sis_multiple: 3.0,
-            min_last_deg: 0.0,
-        };
+        s.step_sis_multiple = 0.75;
+        s.to_sis_multiple = 3.0;
+        s.min_last_deg = 0.0;
+        s.directions = vec![SteerDirection::Left];
     }
     let (short, order) = series_result(&short, &v);
     assert!(order.len() == 3 && (order[1] - 2.25 * d).abs() < 1e-9 && (order[2] - 3.0 * d).abs() < 1e-9, "{order:?}");
     assert!(short.pass && short.stopped_early.is_none() && short.runs.iter().all(|r| r.pass));
+}
+
+#[test]
+fn right_first_sine_with_dwell_mirrors_left_first_on_the_symmetric_van() {
+    // The van is left/right symmetric (right-hand tyres are the mirrored left-hand tyre), so the
+    // mirrored input (negated handwheel) must give the same FMVSS 126 measures: peak yaw rate and
+    // lateral displacement within 1e-3 relative, the yaw-rate ratios (already shares of the peak)
+    // within 1e-3, the lateral displacement positive both ways (it is taken in the direction of
+    // the first steer), and the same roll and wheel lift.
+    let file = Path::new("manoeuvres/sine-with-dwell.toml");
+    let mut spec = ManoeuvreSpec::load(file).unwrap();
+    if let Some(SteeringSpec::SineWithDwell { series: Some(s), .. }) = &mut spec.steering {
+        s.step_sis_multiple = 1.0;
+        s.to_sis_multiple = 3.5;
+        s.min_last_deg = 0.0;
+    }
+    let v = van();
+    let (result, _) = series_result(&spec, &v);
+    assert_eq!(result.runs.len(), 6, "1.5, 2.5, 3.5 x each way");
+    let (left, right) = result.runs.split_at(3);
+    let rel = |a: f64, b: f64| (a - b).abs() / a.abs().max(b.abs());
+    for (l, r) in left.iter().zip(right) {
+        assert_eq!((l.amplitude.direction, r.amplitude.direction), (SteerDirection::Left, SteerDirection::Right));
+        assert_eq!(l.amplitude.amplitude_deg, r.amplitude.amplitude_deg);
+        let (fl, fr) = (l.fmvss126.unwrap(), r.fmvss126.unwrap());
+        eprintln!("{}: {fl:?}\n{}: {fr:?}", l.amplitude.label(), r.amplitude.label());
+        assert!(fl.lateral_displacement_1_07_s_m > 1.0 && fr.lateral_displacement_1_07_s_m > 1.0);
+        assert!(rel(fl.lateral_displacement_1_07_s_m, fr.lateral_displacement_1_07_s_m) < 1e-3);
+        assert!(rel(fl.peak_yaw_rate_deg_s, fr.peak_yaw_rate_deg_s) < 1e-3);
+        assert!((fl.yaw_rate_ratio_1_00_s - fr.yaw_rate_ratio_1_00_s).abs() < 1e-3);
+        assert!((fl.yaw_rate_ratio_1_75_s - fr.yaw_rate_ratio_1_75_s).abs() < 1e-3);
+        assert!(rel(l.max_abs_roll_deg, r.max_abs_roll_deg) < 1e-3);
+        assert!((l.max_two_wheel_lift_m - r.max_two_wheel_lift_m).abs() < 1e-4);
+        assert_eq!(l.pass, r.pass);
+    }
+    assert_eq!(result.pass_by_direction(), vec![(SteerDirection::Left, true), (SteerDirection::Right, true)]);
+}
+
+#[test]
+fn fmvss126_measures_are_taken_in_the_direction_of_the_first_steer() {
+    // A left-first run and its exact mirror image (y, yaw, yaw rate, handwheel and the input's
+    // amplitude negated) give identical measures; a run that claims a right-first input but
+    // moved left has a negative lateral displacement, which fails the responsiveness limit.
+    let dir = scratch("swd-mirror");
+    let text = std::fs::read_to_string("manoeuvres/sine-with-dwell.toml").unwrap();
+    let series_line = text.lines().find(|l| l.starts_with("series = ")).unwrap();
+    let text = text
+        .replace(series_line, "")
+        .replace("amplitude = { sis_file = \"sis.toml\", max_deg = 300.0 }", "amplitude = { deg = 62.0 }");
+    let file = dir.join("left.toml");
+    std::fs::write(&file, text).unwrap();
+    let spec = ManoeuvreSpec::load(&file).unwrap();
+    let v = van();
+    let (course, t) = run(&spec, &file, &v).unwrap();
+    let left = compute(&v, &course, &t).fmvss126.unwrap();
+    let mut mirror = t.clone();
+    for s in &mut mirror.states {
+        s.position_m[1] = -s.position_m[1];
+        s.roll_pitch_yaw_rad[0] = -s.roll_pitch_yaw_rad[0];
+        s.roll_pitch_yaw_rad[2] = -s.roll_pitch_yaw_rad[2];
+        s.angular_velocity_body_rad_s[0] = -s.angular_velocity_body_rad_s[0];
+        s.angular_velocity_body_rad_s[2] = -s.angular_velocity_body_rad_s[2];
+        s.handwheel_rad = -s.handwheel_rad;
+    }
+    mirror.amplitude_rad = t.amplitude_rad.map(|a| -a);
+    let right = compute(&v, &course, &mirror).fmvss126.unwrap();
+    assert!(left.lateral_displacement_1_07_s_m > 2.0, "{left:?}");
+    assert_eq!(right.lateral_displacement_1_07_s_m, left.lateral_displacement_1_07_s_m);
+    assert_eq!(right.peak_yaw_rate_deg_s, left.peak_yaw_rate_deg_s);
+    assert_eq!(right.yaw_rate_ratio_1_00_s, left.yaw_rate_ratio_1_00_s);
+    assert_eq!(right.yaw_rate_ratio_1_75_s, left.yaw_rate_ratio_1_75_s);
+    // Claimed right first, moved left: displacement against the first steer.
+    let mut wrong = t.clone();
+    wrong.amplitude_rad = t.amplitude_rad.map(|a| -a);
+    wrong.amplitude_multiple = Some(5.0);
+    let m = compute(&v, &course, &wrong);
+    let f = m.fmvss126.unwrap();
+    assert_eq!(f.lateral_displacement_1_07_s_m, -left.lateral_displacement_1_07_s_m);
+    let vs = verdicts(&spec.criteria, &m);
+    assert!(vs.iter().any(|x| x.criterion == "FMVSS 126 lateral disp. (m)" && !x.pass), "{vs:?}");
 }
 
 #[test]
@@ -535,35 +651,50 @@ fn run_and_check_report_the_series_per_amplitude() {
     let o = ridelab(&["run", "manoeuvres/sine-with-dwell.toml", "--out", out.to_str().unwrap(), "--no-recording"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains("series of 25 amplitudes") && stdout.contains("1.5 x ("), "{stdout}");
+    assert!(
+        stdout.contains("series of 25 amplitudes left first and right first (50 runs planned)")
+            && stdout.contains("left 1.5 x (")
+            && stdout.contains("right 1.5 x ("),
+        "{stdout}"
+    );
     let j: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let series = j["series"].as_array().unwrap();
-    assert!(!series.is_empty() && j["planned"].as_array().unwrap().len() == 25);
+    assert!(!series.is_empty() && j["planned"].as_array().unwrap().len() == 50);
     let d = j["delta_0_3g_deg"].as_f64().unwrap();
-    for (i, r) in series.iter().enumerate() {
+    let mut seen = Vec::new();
+    for r in series {
+        let (direction, index) = (r["direction"].as_str().unwrap(), r["index"].as_u64().unwrap());
+        assert!(seen.last().is_none_or(|(last, i): &(&str, u64)| (*last == direction && index == i + 1) || index == 1));
+        seen.push((direction, index));
         let k = r["sis_multiple"].as_f64().unwrap();
         assert!(
-            (k - (1.5 + 0.5 * i as f64)).abs() < 1e-9 && (r["amplitude_deg"].as_f64().unwrap() - k * d).abs() < 1e-9
+            (k - (1.5 + 0.5 * (index - 1) as f64)).abs() < 1e-9
+                && (r["amplitude_deg"].as_f64().unwrap() - k * d).abs() < 1e-9
         );
         assert!(r["rollover"].is_boolean() && r["pass"].is_boolean());
         let sub = out.join(r["dir"].as_str().unwrap());
+        assert!(r["dir"].as_str().unwrap().starts_with(&format!("{direction}_{index:02}_")));
         assert!(sub.join("telemetry.csv").exists() && sub.join("summary.json").exists(), "{}", sub.display());
     }
+    assert_eq!(seen.first().map(|s| s.0), Some("left"));
+    assert!(seen.iter().any(|s| s.0 == "right"), "both directions run");
     let all_pass = series.iter().all(|r| r["pass"] == true);
     assert_eq!(j["pass"], all_pass);
-    assert_eq!(j["stopped_early"].is_string(), series.len() < 25);
-    // check: one row per amplitude criterion, a JUnit testcase per amplitude (skipped when the
-    // series stopped before it).
+    assert_eq!(j["stopped_early"].is_string(), series.len() < 50);
+    // check: one row per amplitude criterion, a JUnit testcase per amplitude and direction
+    // (skipped when its direction's series stopped before it).
     let junit = dir.join("report.xml");
     let o = ridelab(&["check", "manoeuvres/sine-with-dwell.toml", "--junit", junit.to_str().unwrap()]);
     assert_eq!(o.status.success(), all_pass);
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains("1.5 x (") && stdout.contains(": FMVSS 126 yaw ratio 1.00 s"), "{stdout}");
+    assert!(stdout.contains("left 1.5 x (") && stdout.contains(": FMVSS 126 yaw ratio 1.00 s"), "{stdout}");
+    assert!(stdout.contains("right 1.5 x ("), "{stdout}");
     let xml = std::fs::read_to_string(&junit).unwrap();
-    assert_eq!(xml.matches("<testcase").count(), 25, "{xml}");
-    assert_eq!(xml.matches("<skipped").count(), 25 - series.len());
+    assert_eq!(xml.matches("<testcase").count(), 50, "{xml}");
+    assert_eq!(xml.matches("<skipped").count(), 50 - series.len());
     assert_eq!(xml.matches("<failure").count(), series.iter().filter(|r| r["pass"] == false).count());
+    assert!(xml.contains("name=\"amplitude right 4.5 x") == xml.contains("rollover at right"), "{xml}");
 }
 
 #[test]
@@ -584,6 +715,21 @@ fn bad_series_and_step_criteria_name_the_file_and_key() {
         ("backwards.toml", &swd, "to_sis_multiple = 6.5", "to_sis_multiple = 1.0", "steering.series.to_sis_multiple"),
         ("both.toml", &swd, "{ sis_file", "{ sis_multiple = 2.0, sis_file", "steering.amplitude"),
         ("unknown.toml", &swd, "min_last_deg", "min_lst_deg", "min_lst_deg"),
+        ("nodir.toml", &swd, "directions = [\"left\", \"right\"]", "directions = []", "steering.series.directions"),
+        (
+            "twice.toml",
+            &swd,
+            "directions = [\"left\", \"right\"]",
+            "directions = [\"left\", \"left\"]",
+            "steering.series.directions",
+        ),
+        (
+            "updir.toml",
+            &swd,
+            "directions = [\"left\", \"right\"]",
+            "directions = [\"up\"]",
+            "steering: unknown variant `up`",
+        ),
         (
             "negative.toml",
             &step,

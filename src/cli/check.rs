@@ -77,8 +77,8 @@ fn speed_report(r: &SpeedRun, message: impl Fn(&Verdict) -> String) -> String {
 }
 
 /// The JUnit testcases of a file: one per criterion of a single run; one per amplitude of a
-/// series (failing with the criteria that failed there), and a skipped one per amplitude a
-/// rollover kept from being run; one per speed of a search (never failing: what failed at a
+/// series and direction (failing with the criteria that failed there), and a skipped one per
+/// amplitude a rollover kept from being run; one per speed of a search (never failing: what failed at a
 /// speed is in its `system-out`), a skipped one per speed above the first failure not run, and
 /// the result, failing when it falls short of the required speed.
 fn test_cases(outcome: &Outcome) -> Vec<TestCase> {
@@ -137,17 +137,16 @@ fn test_cases(outcome: &Outcome) -> Vec<TestCase> {
                     }
                 })
                 .collect();
-            let why = match s.runs.last() {
-                Some(r) if r.rollover => {
-                    format!("not run: the series stopped at the rollover at {}", r.amplitude.label())
-                }
-                _ => "not run: the series stopped early".to_string(),
-            };
-            for a in &s.planned[s.runs.len()..] {
+            for a in s.not_run() {
+                let rolled = s.runs.iter().find(|r| r.rollover && r.amplitude.direction == a.direction);
+                let why = match rolled {
+                    Some(r) => format!("not run: the series stopped at the rollover at {}", r.amplitude.label()),
+                    None => "not run: the series stopped early".to_string(),
+                };
                 cases.push(TestCase {
                     name: format!("amplitude {}", a.label()),
                     failure: None,
-                    skipped: Some(why.clone()),
+                    skipped: Some(why),
                     out: None,
                 });
             }

@@ -132,9 +132,10 @@ fn print_verdicts(verdicts: &[Verdict]) {
     }
 }
 
-/// An FMVSS 126 amplitude series: every amplitude in order, each run's outputs (summary.json,
-/// telemetry.csv, figures) in its sub-directory `NN_<amplitude>deg/`, every run in the one
-/// recording.rrd under `<manoeuvre>/NN_<amplitude>deg/`, and the series' summary.json on top.
+/// An FMVSS 126 amplitude series: every amplitude in order, in each direction, each run's outputs
+/// (summary.json, telemetry.csv, figures) in its sub-directory `<direction>_NN_<amplitude>deg/`,
+/// every run in the one recording.rrd under `<manoeuvre>/<direction>_NN_<amplitude>deg/`, and the
+/// series' summary.json on top.
 fn run_series(
     a: &Args,
     spec: &ManoeuvreSpec,
@@ -163,10 +164,14 @@ fn run_series(
     let series = SeriesResult::new(&outcome, runs);
     let wall = started.elapsed().as_secs_f64();
     ridelab::output::write_series_summary(&out.join("summary.json"), inputs, &series, wall)?;
+    let directions: Vec<&str> =
+        spec.series().map_or_else(Vec::new, |s| s.directions.iter().map(|d| d.name()).collect());
+    let per_direction = series.planned.len() / directions.len().max(1);
     println!(
-        "{} ({}): series of {} amplitudes, delta_0.3g = {:.2} deg",
+        "{} ({}): series of {per_direction} amplitudes {} first ({} runs planned), delta_0.3g = {:.2} deg",
         spec.name,
         a.manoeuvre.display(),
+        directions.join(" first and "),
         series.planned.len(),
         series.delta_0_3g_deg
     );
@@ -298,11 +303,11 @@ fn print_search(s: &SpeedSearchResult) {
     );
 }
 
-/// One row per amplitude: ending, the FMVSS 126 measures, two-wheel lift, and the verdict with
-/// the criteria that failed.
+/// One row per amplitude and direction: ending, the FMVSS 126 measures, two-wheel lift, and the
+/// verdict with the criteria that failed; then the verdict per direction and over both.
 fn print_series(s: &SeriesResult) {
     println!(
-        "  {:<20} {:<11} {:>10} {:>10} {:>13} {:>10}  result",
+        "  {:<26} {:<11} {:>10} {:>10} {:>13} {:>10}  result",
         "amplitude", "ending", "ratio 1.00", "ratio 1.75", "lat. 1.07 (m)", "lift (m)"
     );
     for r in &s.runs {
@@ -310,7 +315,7 @@ fn print_series(s: &SeriesResult) {
         let num = |x: Option<f64>| x.map_or_else(|| "-".to_string(), |x| format!("{x:.3}"));
         let failed: Vec<&str> = r.verdicts.iter().filter(|v| !v.pass).map(|v| v.criterion.as_str()).collect();
         println!(
-            "  {:<20} {:<11} {:>10} {:>10} {:>13} {:>10.4}  {}",
+            "  {:<26} {:<11} {:>10} {:>10} {:>13} {:>10.4}  {}",
             r.amplitude.label(),
             r.ending,
             num(f.map(|f| f.yaw_rate_ratio_1_00_s)),
@@ -323,5 +328,8 @@ fn print_series(s: &SeriesResult) {
     if let Some(why) = &s.stopped_early {
         println!("series stopped early: {why}");
     }
-    println!("series {}", if s.pass { "pass" } else { "FAIL" });
+    let verdict = |pass: bool| if pass { "pass" } else { "FAIL" };
+    let each: Vec<String> =
+        s.pass_by_direction().iter().map(|(d, p)| format!("{} {}", d.name(), verdict(*p))).collect();
+    println!("series {} ({})", verdict(s.pass), each.join(", "));
 }
