@@ -1,6 +1,8 @@
 //! Manoeuvre files (`manoeuvres/*.toml`): the course (ISO 3888-1 double lane change or a straight
 //! ride track), the road under it, the speed programme, the driver and the pass criteria; and the
-//! closed-loop run of the full vehicle through it, recorded as telemetry.
+//! closed-loop run of the full vehicle through it, recorded as telemetry. A file may ask for a
+//! set of independent runs: the FMVSS 126 amplitude series in both steering directions
+//! ([`run_series`]) or the ISO 3888 entry-speed search ([`run_speed_search`]).
 //!
 //! ISO 3888-1 geometry (REFERENCE section 4), vehicle width b: section 1, 15 m long,
 //! 1.1 b + 0.25 wide; section 2, a 30 m gap; section 3, 25 m long, 1.2 b + 0.25 wide, its centre
@@ -674,7 +676,8 @@ impl ManoeuvreSpec {
                 check_positive(f, "steering.amplitude.max_deg", cap)?;
             }
             let d = &series.directions;
-            if d.is_empty() || (d.len() == 2 && d[0] == d[1]) || d.len() > 2 {
+            let each_once = d.iter().enumerate().all(|(i, x)| !d[..i].contains(x));
+            if d.is_empty() || !each_once {
                 return Err(Error::input(
                     f,
                     format!("{key}.directions"),
@@ -686,8 +689,8 @@ impl ManoeuvreSpec {
     }
 
     /// Checks an entry-speed search: speeds within 1..250 km/h, `step_kmh > 0`,
-    /// `to_kmh >= from_kmh`, at most [`MAX_SERIES_RUNS`] runs, an ISO 3888 course, and
-    /// `criteria.min_passing_entry_kmh` not above `to_kmh`.
+    /// `to_kmh >= from_kmh`, at most [`MAX_SERIES_RUNS`] runs, an ISO 3888 course, no amplitude
+    /// series besides.
     fn validate_search(&self, f: &FsPath, search: &SpeedSearch) -> Result<()> {
         let key = "speed.search";
         check_range(f, &format!("{key}.from_kmh"), search.from_kmh, 1.0, 250.0)?;

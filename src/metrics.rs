@@ -500,6 +500,11 @@ pub fn verdicts(criteria: &Criteria, m: &Metrics) -> Vec<Verdict> {
     v
 }
 
+/// `3 speeds not run (66.0 km/h to 70.0 km/h)`, `1 speed not run (70.0 km/h)`.
+fn not_run(n: usize, what: &str, first: String, last: String) -> String {
+    if n == 1 { format!("1 {what} not run ({first})") } else { format!("{n} {what}s not run ({first} to {last})") }
+}
+
 /// One amplitude of an FMVSS 126 series: its measures and verdicts.
 #[derive(Debug, Clone, Serialize)]
 pub struct SeriesRun {
@@ -569,12 +574,9 @@ impl SeriesResult {
                     planned.iter().filter(|p| p.direction == a.direction && p.index > a.index).collect();
                 let (first, last) = (rest.first()?, rest.last()?);
                 Some(format!(
-                    "rollover at {}: {} amplitude{} not run ({} to {})",
+                    "rollover at {}: {}",
                     a.label(),
-                    rest.len(),
-                    if rest.len() == 1 { "" } else { "s" },
-                    first.label(),
-                    last.label()
+                    not_run(rest.len(), "amplitude", first.label(), last.label())
                 ))
             })
             .collect();
@@ -718,15 +720,8 @@ impl SpeedSearchResult {
         let planned = &outcome.planned;
         let stopped_early = first_fail.filter(|_| runs.len() < planned.len()).map(|i| {
             let rest = &planned[runs.len()..];
-            format!(
-                "first failure at {} ({}): {} speed{} not run ({} to {})",
-                runs[i].speed.label(),
-                runs[i].failed().join(", "),
-                rest.len(),
-                if rest.len() == 1 { "" } else { "s" },
-                rest[0].label(),
-                rest[rest.len() - 1].label()
-            )
+            let what = not_run(rest.len(), "speed", rest[0].label(), rest[rest.len() - 1].label());
+            format!("first failure at {} ({}): {what}", runs[i].speed.label(), runs[i].failed().join(", "))
         });
         SpeedSearchResult {
             planned: planned.clone(),

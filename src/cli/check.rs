@@ -76,11 +76,11 @@ fn speed_report(r: &SpeedRun, message: impl Fn(&Verdict) -> String) -> String {
     format!("{}: failed {}{cones}", r.speed.label(), failed.join("; "))
 }
 
-/// The JUnit testcases of a file: one per criterion of a single run; one per amplitude of a
-/// series and direction (failing with the criteria that failed there), and a skipped one per
-/// amplitude a rollover kept from being run; one per speed of a search (never failing: what failed at a
-/// speed is in its `system-out`), a skipped one per speed above the first failure not run, and
-/// the result, failing when it falls short of the required speed.
+/// The JUnit testcases of a file: one per criterion of a single run; one per amplitude and
+/// direction of a series (failing with the criteria that failed there), and a skipped one per
+/// amplitude a rollover kept from being run; one per speed of a search (never failing: what
+/// failed at a speed is in its `system-out`), a skipped one per speed not run after the first
+/// failure, and one for the result, failing when it falls short of the required speed.
 fn test_cases(outcome: &Outcome) -> Vec<TestCase> {
     let message = |v: &Verdict| format!("{} = {} (limit {})", v.criterion, v.value, v.limit);
     match outcome {
