@@ -1,6 +1,8 @@
 //! Manoeuvre files (`manoeuvres/*.toml`): the course (ISO 3888-1 double lane change or a straight
 //! ride track), the road under it, the speed programme, the driver and the pass criteria; and the
-//! closed-loop run of the full vehicle through it, recorded as telemetry.
+//! closed-loop run of the full vehicle through it, recorded as telemetry. A file may ask for a
+//! set of independent runs: the FMVSS 126 amplitude series in both steering directions
+//! ([`run_series`]) or the ISO 3888 entry-speed search ([`run_speed_search`]).
 //!
 //! ISO 3888-1 geometry (REFERENCE section 4), vehicle width b: section 1, 15 m long,
 //! 1.1 b + 0.25 wide; section 2, a 30 m gap; section 3, 25 m long, 1.2 b + 0.25 wide, its centre
@@ -81,8 +83,10 @@ fn default_dx() -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpeedSpec {
-    /// Entry and target speed (km/h).
-    pub target_kmh: f64,
+    /// Entry and target speed (km/h); absent with a `search`, which sets it run by run.
+    pub target_kmh: Option<f64>,
+    /// The ISO 3888 entry-speed search: one run per entry speed.
+    pub search: Option<SpeedSearch>,
     /// Brake to a stop once the CoG passes this distance (m); absent: keep the speed.
     pub stop_after_m: Option<f64>,
     /// Release the throttle (coast) from the start of an open-loop steering input.
@@ -99,13 +103,67 @@ pub struct SpeedSpec {
 }
 
 impl SpeedSpec {
-    /// Target speed (m/s) at time `t_s`.
-    pub fn target_m_s(&self, t_s: f64) -> f64 {
+    /// Target speed (m/s) at time `t_s` for the entry speed `target_kmh` (the ramp starts there).
+    pub fn target_m_s(&self, target_kmh: f64, t_s: f64) -> f64 {
         let kmh = match (self.ramp_kmh_per_s, self.ramp_to_kmh) {
-            (Some(rate), top) => (self.target_kmh + rate * t_s).min(top.unwrap_or(f64::INFINITY)),
-            (None, _) => self.target_kmh,
+            (Some(rate), top) => (target_kmh + rate * t_s).min(top.unwrap_or(f64::INFINITY)),
+            (None, _) => target_kmh,
         };
         kmh / 3.6
+    }
+}
+
+/// The entry-speed search of ISO 3888-1 and ISO 3888-2 (ISO 3888-2 asks for the highest entry
+/// speed at which the vehicle passes the course without a cone hit): independent runs at the
+/// entry speeds `from_kmh`, `from_kmh + step_kmh`, ... up to `to_kmh`, in ascending order. The
+/// first speed that fails a criterion ends the search, unless `continue_after_failure`; either
+/// way the result is the highest speed below the first failure.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedSearch {
+    /// Lowest entry speed (km/h).
+    pub from_kmh: f64,
+    /// Increment (km/h).
+    pub step_kmh: f64,
+    /// Highest entry speed (km/h); the last run is the last whole step not above it.
+    pub to_kmh: f64,
+    /// Run the speeds above the first failure too (for a map; they do not change the result).
+    #[serde(default)]
+    pub continue_after_failure: bool,
+}
+
+/// One entry speed of a search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SearchSpeed {
+    /// Position in the search, from 1.
+    pub index: usize,
+    /// Entry speed (km/h).
+    pub entry_kmh: f64,
+}
+
+impl SearchSpeed {
+    /// A label for tables: `62.0 km/h`.
+    pub fn label(&self) -> String {
+        format!("{:.1} km/h", self.entry_kmh)
+    }
+
+    /// The run's output sub-directory: `12_62.0kmh`.
+    pub fn dir_name(&self) -> String {
+        format!("{:02}_{:.1}kmh", self.index, self.entry_kmh)
+    }
+}
+
+impl SpeedSearch {
+    /// The entry speeds in run order: `from + i step` for `i = 0, 1, ...` while not above `to`
+    /// (to 1e-9 km/h, so that a whole number of steps reaches `to` exactly).
+    pub fn speeds(&self) -> Vec<SearchSpeed> {
+        let n = ((self.to_kmh - self.from_kmh) / self.step_kmh + 1e-9).floor().max(0.0) as usize + 1;
+        (0..n.min(MAX_SERIES_RUNS + 1))
+            .map(|i| {
+                let kmh = self.from_kmh + i as f64 * self.step_kmh;
+                SearchSpeed { index: i + 1, entry_kmh: (kmh * 1e9).round() / 1e9 }
+            })
+            .collect()
     }
 }
 
@@ -139,7 +197,7 @@ pub enum SteeringSpec {
         frequency_hz: f64,
         /// Dwell (s).
         dwell_s: f64,
-        /// The FMVSS 126 amplitude series (S7.9.3, S7.9.4): one run per amplitude.
+        /// The FMVSS 126 amplitude series (S7.9.3, S7.9.4): one run per amplitude and direction.
         series: Option<AmplitudeSeries>,
     },
     /// NHTSA fishhook with roll-rate dwell.
@@ -172,9 +230,43 @@ pub struct Amplitude {
     pub max_deg: Option<f64>,
 }
 
+/// Direction of a sine with dwell's first half-wave (FMVSS 126 S7.9: one series steering
+/// counter-clockwise, to the left, first and one clockwise, to the right, first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SteerDirection {
+    /// Counter-clockwise first: positive handwheel angle (ISO 8855).
+    Left,
+    /// Clockwise first: the mirrored input, negative handwheel angle.
+    Right,
+}
+
+impl SteerDirection {
+    /// Sign of the first half-wave's handwheel angle: +1 left, -1 right.
+    pub fn sign(self) -> f64 {
+        match self {
+            SteerDirection::Left => 1.0,
+            SteerDirection::Right => -1.0,
+        }
+    }
+
+    /// `left` or `right`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SteerDirection::Left => "left",
+            SteerDirection::Right => "right",
+        }
+    }
+}
+
+fn both_directions() -> Vec<SteerDirection> {
+    vec![SteerDirection::Left, SteerDirection::Right]
+}
+
 /// An amplitude series in multiples of delta_0.3g (FMVSS 126 S7.9.3-S7.9.4): from
 /// `from_sis_multiple` in steps of `step_sis_multiple` up to the final amplitude, the larger of
-/// `to_sis_multiple` delta_0.3g and `min_last_deg`, capped at the amplitude's `max_deg`.
+/// `to_sis_multiple` delta_0.3g and `min_last_deg`, capped at the amplitude's `max_deg`; once
+/// per steering direction, in the order given (S7.9: both, left first, by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AmplitudeSeries {
@@ -187,55 +279,76 @@ pub struct AmplitudeSeries {
     /// The last amplitude is at least this (deg; the standard's 270).
     #[serde(default)]
     pub min_last_deg: f64,
+    /// The directions of the first half-wave, one series each, run in this order.
+    #[serde(default = "both_directions")]
+    pub directions: Vec<SteerDirection>,
 }
 
 /// Most runs one series may ask for.
 pub const MAX_SERIES_RUNS: usize = 100;
 
-/// One amplitude of a series.
+/// One amplitude of a series in one steering direction.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SeriesAmplitude {
-    /// Position in the series, from 1.
+    /// Direction of the first half-wave.
+    pub direction: SteerDirection,
+    /// Position in the direction's series, from 1.
     pub index: usize,
     /// Amplitude as a multiple of delta_0.3g.
     pub sis_multiple: f64,
-    /// Handwheel amplitude (deg).
+    /// Handwheel amplitude (deg), its magnitude; the handwheel's first half-wave has the
+    /// direction's sign.
     pub amplitude_deg: f64,
 }
 
 impl SeriesAmplitude {
-    /// A label for tables: `1.5 x (31.0 deg)`, `6.25 x (300.0 deg)`.
+    /// A label for tables: `left 1.5 x (31.0 deg)`, `right 6.25 x (300.0 deg)`.
     pub fn label(&self) -> String {
         let k = self.sis_multiple;
         let k = if ((k * 10.0).round() - k * 10.0).abs() < 1e-6 { format!("{k:.1}") } else { format!("{k:.2}") };
-        format!("{k} x ({:.1} deg)", self.amplitude_deg)
+        format!("{} {k} x ({:.1} deg)", self.direction.name(), self.amplitude_deg)
     }
 
-    /// The run's output sub-directory: `01_31.0deg`.
+    /// The run's output sub-directory: `left_01_31.0deg`.
     pub fn dir_name(&self) -> String {
-        format!("{:02}_{:.1}deg", self.index, self.amplitude_deg)
+        format!("{}_{:02}_{:.1}deg", self.direction.name(), self.index, self.amplitude_deg)
+    }
+
+    /// The signed handwheel amplitude (deg): positive left first, negative right first.
+    pub fn signed_deg(&self) -> f64 {
+        self.direction.sign() * self.amplitude_deg
     }
 }
 
 impl AmplitudeSeries {
     /// The amplitudes of the series for `delta_0_3g_deg`, in the order they are run, capped at
-    /// `cap_deg`: `k_i = from + i step` while `k_i delta` lies below the final amplitude
-    /// `min(max(to delta, min_last_deg), cap)`, then the final amplitude itself (S7.9.4: the last
-    /// run is that amplitude even when it is not a whole step).
+    /// `cap_deg`: for each direction, `k_i = from + i step` while `k_i delta` lies below the
+    /// final amplitude `min(max(to delta, min_last_deg), cap)`, then the final amplitude itself
+    /// (S7.9.4: the last run is that amplitude even when it is not a whole step).
     pub fn amplitudes(&self, delta_0_3g_deg: f64, cap_deg: Option<f64>) -> Vec<SeriesAmplitude> {
         let last = (self.to_sis_multiple * delta_0_3g_deg).max(self.min_last_deg).min(cap_deg.unwrap_or(f64::INFINITY));
         let tol = 1e-9 * last.abs().max(1.0);
-        let mut out = Vec::new();
+        let mut one = Vec::new();
         for i in 0.. {
             let k = self.from_sis_multiple + i as f64 * self.step_sis_multiple;
             let deg = k * delta_0_3g_deg;
-            if deg >= last - tol || out.len() > MAX_SERIES_RUNS {
+            if deg >= last - tol || one.len() > MAX_SERIES_RUNS {
                 break;
             }
-            out.push(SeriesAmplitude { index: out.len() + 1, sis_multiple: k, amplitude_deg: deg });
+            one.push((k, deg));
         }
-        out.push(SeriesAmplitude { index: out.len() + 1, sis_multiple: last / delta_0_3g_deg, amplitude_deg: last });
-        out
+        one.push((last / delta_0_3g_deg, last));
+        self.directions
+            .iter()
+            .flat_map(|&direction| {
+                one.iter().enumerate().map(move |(i, &(sis_multiple, amplitude_deg))| SeriesAmplitude {
+                    direction,
+                    index: i + 1,
+                    sis_multiple,
+                    amplitude_deg,
+                })
+            })
+            .collect()
     }
 }
 
@@ -299,6 +412,9 @@ pub struct Criteria {
     pub max_understeer_gradient_deg_per_g: Option<f64>,
     /// ISO 4138: largest roll gradient (deg/g).
     pub max_roll_gradient_deg_per_g: Option<f64>,
+    /// Entry-speed search only: least highest passing entry speed (km/h); absent, the search
+    /// passes when its lowest speed passes.
+    pub min_passing_entry_kmh: Option<f64>,
 }
 
 impl Criteria {
@@ -336,6 +452,28 @@ pub struct ManoeuvreSpec {
     pub criteria: Criteria,
 }
 
+/// The lane edge a cone marks, seen in the direction of travel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConeEdge {
+    /// Left edge (larger y).
+    Left,
+    /// Right edge.
+    Right,
+}
+
+/// Where along its section a cone stands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConeStation {
+    /// The section's beginning.
+    Start,
+    /// Its middle.
+    Middle,
+    /// Its end.
+    End,
+}
+
 /// A cone of the course.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Cone {
@@ -345,6 +483,40 @@ pub struct Cone {
     pub y_m: f64,
     /// Section of the course it marks (1, 3 or 5).
     pub section: u8,
+    /// Lane edge it marks.
+    pub edge: ConeEdge,
+    /// Where along the section it stands.
+    pub station: ConeStation,
+}
+
+impl Cone {
+    /// A label: `s3 left start`.
+    pub fn label(&self) -> String {
+        let edge = match self.edge {
+            ConeEdge::Left => "left",
+            ConeEdge::Right => "right",
+        };
+        let station = match self.station {
+            ConeStation::Start => "start",
+            ConeStation::Middle => "middle",
+            ConeStation::End => "end",
+        };
+        format!("s{} {edge} {station}", self.section)
+    }
+}
+
+/// The cones of lane sections `(start, end, centre line y, width, section)`: at the start,
+/// middle and end of each, on both edges.
+fn lane_cones(sections: &[(f64, f64, f64, f64, u8)]) -> Vec<Cone> {
+    let mut cones = Vec::new();
+    for &(a, e, yc, w, section) in sections {
+        for (x_m, station) in [(a, ConeStation::Start), (0.5 * (a + e), ConeStation::Middle), (e, ConeStation::End)] {
+            for (y_m, edge) in [(yc + w / 2.0, ConeEdge::Left), (yc - w / 2.0, ConeEdge::Right)] {
+                cones.push(Cone { x_m, y_m, section, edge, station });
+            }
+        }
+    }
+    cones
 }
 
 /// Start of the lane-change and straight courses: CoG at x = 8 m on y = 0.
@@ -359,6 +531,8 @@ pub struct Course {
     pub cones: Vec<Cone>,
     /// Where the run starts: CoG position (m), heading +x.
     pub start_m: [f64; 2],
+    /// Where a lane-change course begins (m): its entry speed is measured there.
+    pub entry_x_m: Option<f64>,
 }
 
 impl ManoeuvreSpec {
@@ -374,7 +548,22 @@ impl ManoeuvreSpec {
         check_range(f, "road.length_m", self.road.length_m, 20.0, 20_000.0)?;
         check_range(f, "road.width_m", self.road.width_m, 3.0, 1000.0)?;
         check_range(f, "road.dx_m", self.road.dx_m, 0.005, 1.0)?;
-        check_range(f, "speed.target_kmh", self.speed.target_kmh, 1.0, 250.0)?;
+        match (self.speed.target_kmh, &self.speed.search) {
+            (Some(v), None) => {
+                check_range(f, "speed.target_kmh", v, 1.0, 250.0)?;
+            }
+            (None, Some(search)) => self.validate_search(f, search)?,
+            (Some(_), Some(_)) => {
+                return Err(Error::input(
+                    f,
+                    "speed.target_kmh",
+                    "give either `target_kmh` or `search` (the search sets the entry speed), not both",
+                ));
+            }
+            (None, None) => {
+                return Err(Error::input(f, "speed.target_kmh", "missing (or give an entry-speed `search`)"));
+            }
+        }
         check_positive(f, "driver.min_look_ahead_m", self.driver.min_look_ahead_m)?;
         check_range(f, "driver.preview_s", self.driver.preview_s, 0.0, 10.0)?;
         check_range(f, "max_time_s", self.max_time_s, 0.1, 3600.0)?;
@@ -411,9 +600,12 @@ impl ManoeuvreSpec {
         }
         if let Some(rate) = self.speed.ramp_kmh_per_s {
             check_range(f, "speed.ramp_kmh_per_s", rate, 0.0, 36.0)?;
+            if self.speed.search.is_some() {
+                return Err(Error::input(f, "speed.ramp_kmh_per_s", "a ramp needs `target_kmh`, not a `search`"));
+            }
         }
         if let Some(top) = self.speed.ramp_to_kmh {
-            check_range(f, "speed.ramp_to_kmh", top, self.speed.target_kmh, 250.0)?;
+            check_range(f, "speed.ramp_to_kmh", top, self.speed.target_kmh.unwrap_or(1.0), 250.0)?;
             if self.speed.ramp_kmh_per_s.is_none() {
                 return Err(Error::input(f, "speed.ramp_to_kmh", "needs `ramp_kmh_per_s`"));
             }
@@ -446,6 +638,13 @@ impl ManoeuvreSpec {
                 }
             }
         }
+        if let Some(min) = self.criteria.min_passing_entry_kmh {
+            let key = "criteria.min_passing_entry_kmh";
+            let Some(search) = &self.speed.search else {
+                return Err(Error::input(f, key, "needs an entry-speed search (`speed.search`)"));
+            };
+            check_range(f, key, min, 1.0, search.to_kmh)?;
+        }
         if let Some(SteeringSpec::SineWithDwell { amplitude, series: Some(series), .. }) = &self.steering {
             let key = "steering.series";
             check_positive(f, &format!("{key}.from_sis_multiple"), series.from_sis_multiple)?;
@@ -476,6 +675,46 @@ impl ManoeuvreSpec {
             if let Some(cap) = amplitude.max_deg {
                 check_positive(f, "steering.amplitude.max_deg", cap)?;
             }
+            let d = &series.directions;
+            let each_once = d.iter().enumerate().all(|(i, x)| !d[..i].contains(x));
+            if d.is_empty() || !each_once {
+                return Err(Error::input(
+                    f,
+                    format!("{key}.directions"),
+                    "give \"left\", \"right\" or both, each once (FMVSS 126 S7.9 runs both)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks an entry-speed search: speeds within 1..250 km/h, `step_kmh > 0`,
+    /// `to_kmh >= from_kmh`, at most [`MAX_SERIES_RUNS`] runs, an ISO 3888 course, no amplitude
+    /// series besides.
+    fn validate_search(&self, f: &FsPath, search: &SpeedSearch) -> Result<()> {
+        let key = "speed.search";
+        check_range(f, &format!("{key}.from_kmh"), search.from_kmh, 1.0, 250.0)?;
+        check_range(f, &format!("{key}.to_kmh"), search.to_kmh, 1.0, 250.0)?;
+        check_positive(f, &format!("{key}.step_kmh"), search.step_kmh)?;
+        if search.to_kmh < search.from_kmh {
+            return Err(Error::input(
+                f,
+                format!("{key}.to_kmh"),
+                format!("must be >= from_kmh ({}), got {}", search.from_kmh, search.to_kmh),
+            ));
+        }
+        if (search.to_kmh - search.from_kmh) / search.step_kmh >= MAX_SERIES_RUNS as f64 {
+            return Err(Error::input(f, key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
+        }
+        if !matches!(self.course, CourseSpec::Iso3888_1 { .. } | CourseSpec::Iso3888_2 { .. }) {
+            return Err(Error::input(
+                f,
+                key,
+                "an entry-speed search needs `course.type = \"iso3888_1\"` or `\"iso3888_2\"`",
+            ));
+        }
+        if self.series().is_some() {
+            return Err(Error::input(f, key, "one series per file: not with `steering.series`"));
         }
         Ok(())
     }
@@ -497,6 +736,7 @@ impl ManoeuvreSpec {
                 path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: vec![0.0; n] }),
                 cones: vec![],
                 start_m: START_M,
+                entry_x_m: None,
             }),
             CourseSpec::ConstantRadius { radius_m } => {
                 let centre_m = [0.5 * self.road.length_m, 0.0];
@@ -504,6 +744,7 @@ impl ManoeuvreSpec {
                     path: Path::Circle(CirclePath { centre_m, radius_m }),
                     cones: vec![],
                     start_m: [centre_m[0], -radius_m],
+                    entry_x_m: None,
                 })
             }
             CourseSpec::Iso3888_2 { entry_x_m: x0 } => {
@@ -528,13 +769,7 @@ impl ManoeuvreSpec {
                     (x0 + 25.5, x0 + 36.5, y3, w3, 3),
                     (x0 + 49.0, x0 + 61.0, y5, w5, 5),
                 ];
-                let mut cones = Vec::new();
-                for (a, e, yc, w, s) in sections {
-                    for x in [a, 0.5 * (a + e), e] {
-                        cones.push(Cone { x_m: x, y_m: yc + w / 2.0, section: s });
-                        cones.push(Cone { x_m: x, y_m: yc - w / 2.0, section: s });
-                    }
-                }
+                let cones = lane_cones(&sections);
                 let blend = |x: f64, a: f64, e: f64| {
                     0.5 - 0.5 * (std::f64::consts::PI * ((x - a) / (e - a)).clamp(0.0, 1.0)).cos()
                 };
@@ -544,7 +779,12 @@ impl ManoeuvreSpec {
                         y3 * blend(x, x0 + 10.0, x0 + 27.0) + (y5 - y3) * blend(x, x0 + 34.0, x0 + 51.0)
                     })
                     .collect();
-                Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones, start_m: START_M })
+                Ok(Course {
+                    path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }),
+                    cones,
+                    start_m: START_M,
+                    entry_x_m: Some(x0),
+                })
             }
             CourseSpec::Iso3888_1 { entry_x_m: x0 } => {
                 let b = width_m;
@@ -571,13 +811,7 @@ impl ManoeuvreSpec {
                     (x0 + 45.0, x0 + 70.0, offset, widths[1], 3),
                     (x0 + 95.0, x0 + 110.0, 0.0, widths[2], 5),
                 ];
-                let mut cones = Vec::new();
-                for (a, e, yc, w, s) in sections {
-                    for x in [a, 0.5 * (a + e), e] {
-                        cones.push(Cone { x_m: x, y_m: yc + w / 2.0, section: s });
-                        cones.push(Cone { x_m: x, y_m: yc - w / 2.0, section: s });
-                    }
-                }
+                let cones = lane_cones(&sections);
                 // Reference path: lane centres joined by half-cosine transitions that begin 5 m before a
                 // section ends and finish 5 m into the next, using the lanes' slack (within 0.2 m of
                 // the lane centre at the cones) to lower the lateral acceleration asked for.
@@ -590,7 +824,12 @@ impl ManoeuvreSpec {
                         offset * (blend(x, x0 + 10.0, x0 + 50.0) - blend(x, x0 + 65.0, x0 + 100.0))
                     })
                     .collect();
-                Ok(Course { path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }), cones, start_m: START_M })
+                Ok(Course {
+                    path: Path::Lateral(LateralPath { x0_m: 0.0, dx_m: dx, y_m: y }),
+                    cones,
+                    start_m: START_M,
+                    entry_x_m: Some(x0),
+                })
             }
         }
     }
@@ -644,7 +883,8 @@ pub struct Telemetry {
 
 /// Runs `vehicle` (scales applied) through the manoeuvre `spec` read from `file`.
 ///
-/// A spec with an amplitude series is an error here: [`run_series`] runs it.
+/// A spec with an amplitude series or an entry-speed search is an error here: [`run_series`]
+/// and [`run_speed_search`] run them.
 pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Course, Telemetry)> {
     if spec.series().is_some() {
         return Err(Error::input(
@@ -653,10 +893,19 @@ pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Co
             "an amplitude series is one run per amplitude: it runs with `ridelab run` or `ridelab check`",
         ));
     }
+    if spec.speed.search.is_some() {
+        return Err(Error::input(
+            file,
+            "speed.search",
+            "an entry-speed search is one run per speed: it runs with `ridelab run` or `ridelab check`",
+        ));
+    }
+    let target_kmh =
+        spec.speed.target_kmh.ok_or_else(|| Error::input(file, "speed.target_kmh", "missing (needed for one run)"))?;
     let course = spec.course(file, vehicle.spec.geometry.width_m)?;
     let track = 0.5 * (vehicle.front.track_m + vehicle.rear.track_m);
     let road = spec.road_surface(track);
-    let v_target = spec.speed.target_kmh / 3.6;
+    let v_target = target_kmh / 3.6;
     let [x_start, y_start] = course.start_m;
     let start = StartPose { x_m: x_start, y_m: y_start, yaw_rad: 0.0, speed_m_s: v_target };
     let options = SimOptions::default();
@@ -705,7 +954,7 @@ pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Co
         } else if coasting {
             (0.0, 0.0)
         } else {
-            speed.update(spec.speed.target_m_s(s.t_s), v, options.dt_s)
+            speed.update(spec.speed.target_m_s(target_kmh, s.t_s), v, options.dt_s)
         };
         let handwheel = match &robot {
             Some(r) => r.handwheel_rad(s.t_s, s.angular_velocity_body_rad_s[0], &mut robot_state),
@@ -825,7 +1074,7 @@ pub fn series_plan(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Re
         amplitude.sis_file.as_ref().ok_or_else(|| Error::input(file, "steering.amplitude", "needs `sis_file`"))?;
     let delta = delta_0_3g_deg(sis, file, vehicle)?;
     let amplitudes = series.amplitudes(delta, amplitude.max_deg);
-    if amplitudes.len() > MAX_SERIES_RUNS {
+    if amplitudes.len() > MAX_SERIES_RUNS * series.directions.len() {
         return Err(Error::input(
             file,
             "steering.series",
@@ -835,7 +1084,8 @@ pub fn series_plan(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Re
     Ok(Some(SeriesPlan { delta_0_3g_deg: delta, amplitudes }))
 }
 
-/// One run of a series at amplitude `a`: the spec with `a` as its fixed amplitude.
+/// One run of a series at amplitude `a`: the spec with `a` as its fixed amplitude, negated (the
+/// mirrored input) for a right-first run.
 pub fn run_amplitude(
     spec: &ManoeuvreSpec,
     file: &FsPath,
@@ -844,7 +1094,7 @@ pub fn run_amplitude(
 ) -> Result<(Course, Telemetry)> {
     let mut one = spec.clone();
     if let Some(SteeringSpec::SineWithDwell { amplitude, series, .. }) = &mut one.steering {
-        *amplitude = Amplitude { deg: Some(a.amplitude_deg), sis_multiple: None, sis_file: None, max_deg: None };
+        *amplitude = Amplitude { deg: Some(a.signed_deg()), sis_multiple: None, sis_file: None, max_deg: None };
         *series = None;
     }
     let (course, mut t) = run(&one, file, vehicle)?;
@@ -859,12 +1109,14 @@ pub struct SeriesOutcome {
     pub plan: SeriesPlan,
     /// How many of the planned amplitudes were run.
     pub runs: usize,
-    /// The amplitude whose run ended in a rollover, which stopped the series.
-    pub stopped_by_rollover: Option<SeriesAmplitude>,
+    /// The amplitudes whose runs ended in a rollover, which stopped their direction's series (at
+    /// most one per direction).
+    pub stopped_by_rollover: Vec<SeriesAmplitude>,
 }
 
-/// Runs `spec`'s amplitude series in order, handing each run to `each`; a rollover ends the
-/// series (the runs above it are not made, as on a test track). Errors without a series.
+/// Runs `spec`'s amplitude series in order, one direction after the other, handing each run to
+/// `each`; a rollover ends that direction's series (the runs above it are not made, as on a test
+/// track), and the next direction's series still runs. Errors without a series.
 pub fn run_series(
     spec: &ManoeuvreSpec,
     file: &FsPath,
@@ -873,15 +1125,70 @@ pub fn run_series(
 ) -> Result<SeriesOutcome> {
     let plan = series_plan(spec, file, vehicle)?
         .ok_or_else(|| Error::input(file, "steering.series", "missing: not an amplitude series"))?;
-    let mut outcome = SeriesOutcome { plan: plan.clone(), runs: 0, stopped_by_rollover: None };
+    let mut outcome = SeriesOutcome { plan: plan.clone(), runs: 0, stopped_by_rollover: Vec::new() };
     for a in &plan.amplitudes {
+        if outcome.stopped_by_rollover.iter().any(|r| r.direction == a.direction) {
+            continue;
+        }
         let (course, t) = run_amplitude(spec, file, vehicle, a)?;
         let rolled = t.ending == "rollover";
         outcome.runs += 1;
         each(a, course, t)?;
         if rolled {
-            outcome.stopped_by_rollover = Some(*a);
-            break;
+            outcome.stopped_by_rollover.push(*a);
+        }
+    }
+    Ok(outcome)
+}
+
+/// One run of an entry-speed search at `speed`: the spec with that entry speed and no search.
+pub fn run_speed(
+    spec: &ManoeuvreSpec,
+    file: &FsPath,
+    vehicle: &Vehicle,
+    speed: &SearchSpeed,
+) -> Result<(Course, Telemetry)> {
+    let mut one = spec.clone();
+    one.speed.target_kmh = Some(speed.entry_kmh);
+    one.speed.search = None;
+    run(&one, file, vehicle)
+}
+
+/// How an entry-speed search went: the speeds planned, how many were run, and the first that
+/// failed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchOutcome {
+    /// Every planned speed, ascending.
+    pub planned: Vec<SearchSpeed>,
+    /// How many of them were run.
+    pub runs: usize,
+    /// The lowest speed that failed a criterion.
+    pub first_failure: Option<SearchSpeed>,
+}
+
+/// Runs `spec`'s entry-speed search in ascending order, handing each run to `judge`, which
+/// returns whether the run passed every criterion. The first failure ends the search unless the
+/// search asks to continue. Errors without a search.
+pub fn run_speed_search(
+    spec: &ManoeuvreSpec,
+    file: &FsPath,
+    vehicle: &Vehicle,
+    mut judge: impl FnMut(&SearchSpeed, Course, Telemetry) -> Result<bool>,
+) -> Result<SearchOutcome> {
+    let search = spec
+        .speed
+        .search
+        .as_ref()
+        .ok_or_else(|| Error::input(file, "speed.search", "missing: not an entry-speed search"))?;
+    let mut outcome = SearchOutcome { planned: search.speeds(), runs: 0, first_failure: None };
+    for speed in outcome.planned.clone() {
+        let (course, t) = run_speed(spec, file, vehicle, &speed)?;
+        outcome.runs += 1;
+        if !judge(&speed, course, t)? && outcome.first_failure.is_none() {
+            outcome.first_failure = Some(speed);
+            if !search.continue_after_failure {
+                break;
+            }
         }
     }
     Ok(outcome)

@@ -1,10 +1,13 @@
 //! Metrics of one full-vehicle run (seed section 5.3: roll, roll rate, yaw rate, body and wheel
 //! acceleration PSDs; ISO 7401 step-steer response; FMVSS 126 sine-with-dwell measures) and the
-//! pass criteria of the manoeuvre file, for one run or an FMVSS 126 amplitude series.
+//! pass criteria of the manoeuvre file, for one run, an FMVSS 126 amplitude series or an ISO 3888
+//! entry-speed search.
 
 use crate::comfort::{Weighting, rms, weight_frequency_domain};
 use crate::driver::{Path, SteeringRobot};
-use crate::manoeuvre::{Cone, Course, Criteria, SeriesAmplitude, SeriesOutcome, Telemetry};
+use crate::manoeuvre::{
+    Cone, Course, Criteria, SearchOutcome, SearchSpeed, SeriesAmplitude, SeriesOutcome, SteerDirection, Telemetry,
+};
 use crate::signal::welch_psd;
 use crate::sim::VehicleState;
 use crate::vehicle::{GRAVITY_M_S2, Vehicle};
@@ -71,6 +74,8 @@ pub struct Metrics {
     pub max_abs_sideslip_deg: f64,
     /// Largest |lateral deviation| of the CoG from the reference path (m).
     pub max_path_deviation_m: f64,
+    /// Speed when the CoG passed the entry of a lane-change course (m/s).
+    pub entry_speed_m_s: Option<f64>,
     /// Cones touched.
     pub cone_hits: Vec<ConeHit>,
     /// Largest simultaneous lift of the two wheels of one side (m).
@@ -214,7 +219,8 @@ pub fn step_response(t: &Telemetry) -> Option<StepResponse> {
 
 /// FMVSS 126 (S5.2) measures: yaw rate 1.00 s and 1.75 s after completion of steer as a share
 /// of the peak yaw rate after the steering reversal, and lateral displacement of the CoG 1.07 s
-/// after the beginning of steer.
+/// after the beginning of steer. Every measure is taken in the direction of the first steer, so
+/// a right-first (mirrored) run gives the same values as a left-first one.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Fmvss126 {
     /// Peak yaw rate after the reversal (deg/s).
@@ -223,7 +229,8 @@ pub struct Fmvss126 {
     pub yaw_rate_ratio_1_00_s: f64,
     /// Yaw-rate ratio 1.75 s after completion of steer (limit 0.20).
     pub yaw_rate_ratio_1_75_s: f64,
-    /// Lateral displacement 1.07 s after beginning of steer (m, limit >= 1.83 for <= 3500 kg).
+    /// Lateral displacement 1.07 s after beginning of steer, in the direction of the first steer
+    /// (m, limit >= 1.83 for <= 3500 kg; negative when the vehicle moved the other way).
     pub lateral_displacement_1_07_s_m: f64,
     /// The responsiveness limit applies to amplitudes of 5 delta_0.3g and more.
     pub responsiveness_applies: bool,
@@ -235,9 +242,14 @@ fn fmvss126(t: &Telemetry) -> Option<Fmvss126> {
     let at = |time: f64| t.states.iter().find(|s| s.t_s >= time);
     let s0 = at(bos)?;
     let r = |s: &crate::sim::VehicleState| s.angular_velocity_body_rad_s[2];
+    // The direction of the first steer: the sign of the input's amplitude (+1 left, -1 right);
+    // without one, the sign of the first clear yaw rate.
+    let first_sign = match t.amplitude_rad.filter(|a| *a != 0.0) {
+        Some(a) => a.signum(),
+        None => t.states.iter().filter(|s| s.t_s > bos).map(r).find(|v| v.abs() > 1e-3)?.signum(),
+    };
     // Peak after the reversal: the largest yaw rate of the reversed sign between the first
     // steering peak and 1 s after completion.
-    let first_sign = t.states.iter().filter(|s| s.t_s > bos).map(r).find(|v| v.abs() > 1e-3)?.signum();
     let peak =
         t.states.iter().filter(|s| s.t_s > bos && s.t_s <= cos + 1.0).map(|s| -first_sign * r(s)).fold(0.0, f64::max);
     if peak <= 0.0 {
@@ -247,12 +259,13 @@ fn fmvss126(t: &Telemetry) -> Option<Fmvss126> {
     let s1 = at(bos + 1.07)?;
     let yaw0 = s0.roll_pitch_yaw_rad[2];
     let (dx, dy) = (s1.position_m[0] - s0.position_m[0], s1.position_m[1] - s0.position_m[1]);
+    // To the left of the initial heading, then in the direction of the first steer.
     let lateral = -yaw0.sin() * dx + yaw0.cos() * dy;
     Some(Fmvss126 {
         peak_yaw_rate_deg_s: peak.to_degrees(),
         yaw_rate_ratio_1_00_s: ratio(1.0)?,
         yaw_rate_ratio_1_75_s: ratio(1.75)?,
-        lateral_displacement_1_07_s_m: lateral.abs(),
+        lateral_displacement_1_07_s_m: first_sign * lateral,
         responsiveness_applies: t.amplitude_multiple.is_some_and(|k| k >= 5.0),
     })
 }
@@ -353,6 +366,10 @@ pub fn compute(vehicle: &Vehicle, course: &Course, t: &Telemetry) -> Metrics {
         peak_lateral_accel_m_s2: max_abs(s.iter().map(|x| x.acceleration_body_m_s2[1])),
         max_abs_sideslip_deg: deg(max_abs(s.iter().map(|x| x.sideslip_rad))),
         max_path_deviation_m: max_abs(t.path_error_m.iter().copied()),
+        entry_speed_m_s: course
+            .entry_x_m
+            .and_then(|x| s.iter().find(|st| st.position_m[0] >= x))
+            .map(|st| st.velocity_body_m_s[0].hypot(st.velocity_body_m_s[1])),
         cone_hits,
         max_two_wheel_lift_m,
         two_wheel_lift: max_two_wheel_lift_m >= TWO_WHEEL_LIFT_M,
@@ -483,6 +500,11 @@ pub fn verdicts(criteria: &Criteria, m: &Metrics) -> Vec<Verdict> {
     v
 }
 
+/// `3 speeds not run (66.0 km/h to 70.0 km/h)`, `1 speed not run (70.0 km/h)`.
+fn not_run(n: usize, what: &str, first: String, last: String) -> String {
+    if n == 1 { format!("1 {what} not run ({first})") } else { format!("{n} {what}s not run ({first} to {last})") }
+}
+
 /// One amplitude of an FMVSS 126 series: its measures and verdicts.
 #[derive(Debug, Clone, Serialize)]
 pub struct SeriesRun {
@@ -524,7 +546,8 @@ impl SeriesRun {
     }
 }
 
-/// An FMVSS 126 amplitude series: every run made, in order, and the verdict over all of them.
+/// An FMVSS 126 amplitude series in one or both steering directions: every run made, in order,
+/// and the verdict over all of them.
 #[derive(Debug, Clone, Serialize)]
 pub struct SeriesResult {
     /// delta_0.3g (deg).
@@ -533,9 +556,9 @@ pub struct SeriesResult {
     pub planned: Vec<SeriesAmplitude>,
     /// The runs made.
     pub runs: Vec<SeriesRun>,
-    /// Why the series stopped before its last amplitude, if it did.
+    /// Why a direction's series stopped before its last amplitude, if one did.
     pub stopped_early: Option<String>,
-    /// The conjunction of every run's verdicts.
+    /// The conjunction of every run's verdicts, over both directions.
     pub pass: bool,
 }
 
@@ -543,24 +566,47 @@ impl SeriesResult {
     /// The result of `outcome` with its `runs`.
     pub fn new(outcome: &SeriesOutcome, runs: Vec<SeriesRun>) -> SeriesResult {
         let planned = &outcome.plan.amplitudes;
-        let stopped_early = outcome.stopped_by_rollover.filter(|_| runs.len() < planned.len()).map(|a| {
-            let rest = &planned[runs.len()..];
-            format!(
-                "rollover at {}: {} amplitude{} not run ({} to {})",
-                a.label(),
-                rest.len(),
-                if rest.len() == 1 { "" } else { "s" },
-                rest[0].label(),
-                rest[rest.len() - 1].label()
-            )
-        });
+        let reasons: Vec<String> = outcome
+            .stopped_by_rollover
+            .iter()
+            .filter_map(|a| {
+                let rest: Vec<&SeriesAmplitude> =
+                    planned.iter().filter(|p| p.direction == a.direction && p.index > a.index).collect();
+                let (first, last) = (rest.first()?, rest.last()?);
+                Some(format!(
+                    "rollover at {}: {}",
+                    a.label(),
+                    not_run(rest.len(), "amplitude", first.label(), last.label())
+                ))
+            })
+            .collect();
         SeriesResult {
             delta_0_3g_deg: outcome.plan.delta_0_3g_deg,
             planned: planned.clone(),
             pass: runs.iter().all(|r| r.pass),
             runs,
-            stopped_early,
+            stopped_early: (!reasons.is_empty()).then(|| reasons.join("; ")),
         }
+    }
+
+    /// The planned amplitudes that were not run (above a rollover in their direction).
+    pub fn not_run(&self) -> Vec<SeriesAmplitude> {
+        let ran = |p: &SeriesAmplitude| {
+            self.runs.iter().any(|r| r.amplitude.direction == p.direction && r.amplitude.index == p.index)
+        };
+        self.planned.iter().filter(|p| !ran(p)).copied().collect()
+    }
+
+    /// The verdict of each direction's series run, in run order: the conjunction of its runs.
+    pub fn pass_by_direction(&self) -> Vec<(SteerDirection, bool)> {
+        let mut out: Vec<(SteerDirection, bool)> = Vec::new();
+        for r in &self.runs {
+            match out.iter_mut().find(|(d, _)| *d == r.amplitude.direction) {
+                Some((_, pass)) => *pass &= r.pass,
+                None => out.push((r.amplitude.direction, r.pass)),
+            }
+        }
+        out
     }
 
     /// Every verdict of the series, each criterion prefixed with its amplitude.
@@ -571,6 +617,134 @@ impl SeriesResult {
                 r.verdicts
                     .iter()
                     .map(|v| Verdict { criterion: format!("{}: {}", r.amplitude.label(), v.criterion), ..v.clone() })
+            })
+            .collect()
+    }
+}
+
+/// One entry speed of an ISO 3888 entry-speed search: how the run went and its verdicts.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpeedRun {
+    /// The entry speed asked for.
+    #[serde(flatten)]
+    pub speed: SearchSpeed,
+    /// Speed measured when the CoG passed the course's entry (km/h).
+    pub measured_entry_kmh: Option<f64>,
+    /// How the run ended.
+    pub ending: String,
+    /// Cones touched, in order.
+    pub cone_hits: Vec<ConeHit>,
+    /// Two wheels of one side lifted 50.8 mm or more.
+    pub two_wheel_lift: bool,
+    /// Largest two-wheel lift (m).
+    pub max_two_wheel_lift_m: f64,
+    /// The run ended in a rollover.
+    pub rollover: bool,
+    /// Largest |roll angle| (deg).
+    pub max_abs_roll_deg: f64,
+    /// The criteria at this speed.
+    pub verdicts: Vec<Verdict>,
+    /// Every criterion passed.
+    pub pass: bool,
+}
+
+impl SpeedRun {
+    /// The run at `speed` with metrics `m` and their `verdicts`.
+    pub fn new(speed: &SearchSpeed, m: &Metrics, verdicts: Vec<Verdict>) -> SpeedRun {
+        SpeedRun {
+            speed: *speed,
+            measured_entry_kmh: m.entry_speed_m_s.map(|v| 3.6 * v),
+            ending: m.ending.clone(),
+            cone_hits: m.cone_hits.clone(),
+            two_wheel_lift: m.two_wheel_lift,
+            max_two_wheel_lift_m: m.max_two_wheel_lift_m,
+            rollover: m.rollover,
+            max_abs_roll_deg: m.max_abs_roll_deg,
+            pass: verdicts.iter().all(|v| v.pass),
+            verdicts,
+        }
+    }
+
+    /// The criteria that failed, by name.
+    pub fn failed(&self) -> Vec<&str> {
+        self.verdicts.iter().filter(|v| !v.pass).map(|v| v.criterion.as_str()).collect()
+    }
+}
+
+/// Name of the result criterion of an entry-speed search.
+pub const SEARCH_CRITERION: &str = "max passing entry speed (km/h)";
+
+/// An ISO 3888 entry-speed search: every run made, ascending, and its result, the highest entry
+/// speed below the first failure. A speed that passes above a failure does not count.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpeedSearchResult {
+    /// Every planned speed.
+    pub planned: Vec<SearchSpeed>,
+    /// The runs made.
+    pub runs: Vec<SpeedRun>,
+    /// The result (km/h): the highest speed below the first failure; `None` when the lowest fails.
+    pub max_passing_entry_kmh: Option<f64>,
+    /// The lowest speed that failed (km/h).
+    pub first_failure_kmh: Option<f64>,
+    /// Speeds above the first failure that passed (km/h; run only with `continue_after_failure`).
+    pub passing_above_failure_kmh: Vec<f64>,
+    /// The entry speed the result must reach (km/h): `criteria.min_passing_entry_kmh`, else the
+    /// lowest speed of the search.
+    pub required_entry_kmh: f64,
+    /// Why the search stopped before its last speed, if it did.
+    pub stopped_early: Option<String>,
+    /// The verdict on the result, [`SEARCH_CRITERION`] against `required_entry_kmh`.
+    pub verdict: Verdict,
+    /// The verdict of the file: the result reaches the required speed.
+    pub pass: bool,
+}
+
+impl SpeedSearchResult {
+    /// The result of `outcome` with its `runs` and the required speed `min_passing_entry_kmh`.
+    pub fn new(outcome: &SearchOutcome, runs: Vec<SpeedRun>, min_passing_entry_kmh: Option<f64>) -> SpeedSearchResult {
+        let first_fail = runs.iter().position(|r| !r.pass);
+        let below = &runs[..first_fail.unwrap_or(runs.len())];
+        let max_passing_entry_kmh = below.last().map(|r| r.speed.entry_kmh);
+        let first_failure_kmh = first_fail.map(|i| runs[i].speed.entry_kmh);
+        let passing_above_failure_kmh = first_fail
+            .map_or_else(Vec::new, |i| runs[i..].iter().filter(|r| r.pass).map(|r| r.speed.entry_kmh).collect());
+        let lowest = outcome.planned.first().map_or(f64::NAN, |s| s.entry_kmh);
+        let required_entry_kmh = min_passing_entry_kmh.unwrap_or(lowest);
+        let value = max_passing_entry_kmh.unwrap_or(f64::NAN);
+        let verdict = Verdict {
+            criterion: SEARCH_CRITERION.into(),
+            value,
+            limit: required_entry_kmh,
+            pass: value >= required_entry_kmh,
+        };
+        let planned = &outcome.planned;
+        let stopped_early = first_fail.filter(|_| runs.len() < planned.len()).map(|i| {
+            let rest = &planned[runs.len()..];
+            let what = not_run(rest.len(), "speed", rest[0].label(), rest[rest.len() - 1].label());
+            format!("first failure at {} ({}): {what}", runs[i].speed.label(), runs[i].failed().join(", "))
+        });
+        SpeedSearchResult {
+            planned: planned.clone(),
+            pass: verdict.pass,
+            runs,
+            max_passing_entry_kmh,
+            first_failure_kmh,
+            passing_above_failure_kmh,
+            required_entry_kmh,
+            stopped_early,
+            verdict,
+        }
+    }
+
+    /// Every verdict of every speed, each criterion prefixed with its speed (for reading; the
+    /// file's verdict is [`SpeedSearchResult::verdict`]).
+    pub fn speed_verdicts(&self) -> Vec<Verdict> {
+        self.runs
+            .iter()
+            .flat_map(|r| {
+                r.verdicts
+                    .iter()
+                    .map(|v| Verdict { criterion: format!("{}: {}", r.speed.label(), v.criterion), ..v.clone() })
             })
             .collect()
     }

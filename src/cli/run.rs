@@ -1,9 +1,12 @@
-//! `ridelab run`: one manoeuvre with the full vehicle, or every amplitude of an FMVSS 126 series.
+//! `ridelab run`: one manoeuvre with the full vehicle, every amplitude of an FMVSS 126 series, or
+//! every entry speed of an ISO 3888 speed search.
 
 use ridelab::Result;
 use ridelab::curves::CurvesFile;
-use ridelab::manoeuvre::ManoeuvreSpec;
-use ridelab::metrics::{Metrics, SeriesResult, SeriesRun, StepResponse, Verdict};
+use ridelab::manoeuvre::{Course, ManoeuvreSpec, Telemetry};
+use ridelab::metrics::{Metrics, SeriesResult, SeriesRun, SpeedRun, SpeedSearchResult, StepResponse, Verdict};
+use ridelab::recording::Recording;
+use ridelab::road::RoadSurface;
 use ridelab::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
 
@@ -42,6 +45,9 @@ pub fn run(a: Args) -> Result<()> {
     let out = a.out.clone().unwrap_or_else(|| ridelab::manoeuvre::default_out(&a.manoeuvre));
     if spec.series().is_some() {
         return run_series(&a, &spec, &vehicle, &out, started);
+    }
+    if spec.speed.search.is_some() {
+        return run_search(&a, &spec, &vehicle, &out, started);
     }
     let (course, telemetry) = ridelab::manoeuvre::run(&spec, &a.manoeuvre, &vehicle)?;
     let metrics = ridelab::metrics::compute(&vehicle, &course, &telemetry);
@@ -126,9 +132,10 @@ fn print_verdicts(verdicts: &[Verdict]) {
     }
 }
 
-/// An FMVSS 126 amplitude series: every amplitude in order, each run's outputs (summary.json,
-/// telemetry.csv, figures) in its sub-directory `NN_<amplitude>deg/`, every run in the one
-/// recording.rrd under `<manoeuvre>/NN_<amplitude>deg/`, and the series' summary.json on top.
+/// An FMVSS 126 amplitude series: every amplitude in order, in each direction, each run's outputs
+/// (summary.json, telemetry.csv, figures) in its sub-directory `<direction>_NN_<amplitude>deg/`,
+/// every run in the one recording.rrd under `<manoeuvre>/<direction>_NN_<amplitude>deg/`, and the
+/// series' summary.json on top.
 fn run_series(
     a: &Args,
     spec: &ManoeuvreSpec,
@@ -138,31 +145,16 @@ fn run_series(
 ) -> Result<()> {
     let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
     let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
-    let rec = if a.no_recording {
-        None
-    } else {
-        Some(ridelab::recording::Recording::create(&out.join("recording.rrd"), "ridelab run")?)
-    };
+    let rec = if a.no_recording { None } else { Some(Recording::create(&out.join("recording.rrd"), "ridelab run")?) };
     let inputs = serde_json::json!({
         "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
     });
     let mut runs = Vec::new();
     let outcome = ridelab::manoeuvre::run_series(spec, &a.manoeuvre, vehicle, |amp, course, telemetry| {
-        let run_started = std::time::Instant::now();
-        let dir = out.join(amp.dir_name());
-        let metrics = ridelab::metrics::compute(vehicle, &course, &telemetry);
-        let verdicts = ridelab::metrics::verdicts(&spec.criteria, &metrics);
-        let every = (1.0 / (a.telemetry_rate_hz * telemetry.dt_s)).round().max(1.0) as usize;
-        ridelab::output::write_telemetry(&dir.join("telemetry.csv"), &telemetry, every)?;
-        ridelab::output::write_figures(&dir, &course, &telemetry, &metrics)?;
-        if let Some(rec) = &rec {
-            let prefix = format!("{name}/{}", amp.dir_name());
-            rec.log_run(&prefix, vehicle, &road, (&course, &telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
-        }
         let mut one = inputs.clone();
         one["amplitude"] = serde_json::json!(amp);
-        let wall = run_started.elapsed().as_secs_f64();
-        ridelab::output::write_summary(&dir.join("summary.json"), one, &metrics, &verdicts, wall)?;
+        let sub = Sub { dir: &amp.dir_name(), name: &name, road: &road, rec: rec.as_ref(), inputs: one };
+        let (metrics, verdicts) = write_run(a, spec, vehicle, out, sub, &course, &telemetry)?;
         runs.push(SeriesRun::new(amp, &metrics, verdicts));
         Ok(())
     })?;
@@ -172,10 +164,14 @@ fn run_series(
     let series = SeriesResult::new(&outcome, runs);
     let wall = started.elapsed().as_secs_f64();
     ridelab::output::write_series_summary(&out.join("summary.json"), inputs, &series, wall)?;
+    let directions: Vec<&str> =
+        spec.series().map_or_else(Vec::new, |s| s.directions.iter().map(|d| d.name()).collect());
+    let per_direction = series.planned.len() / directions.len().max(1);
     println!(
-        "{} ({}): series of {} amplitudes, delta_0.3g = {:.2} deg",
+        "{} ({}): series of {per_direction} amplitudes {} first ({} runs planned), delta_0.3g = {:.2} deg",
         spec.name,
         a.manoeuvre.display(),
+        directions.join(" first and "),
         series.planned.len(),
         series.delta_0_3g_deg
     );
@@ -184,11 +180,134 @@ fn run_series(
     Ok(())
 }
 
-/// One row per amplitude: ending, the FMVSS 126 measures, two-wheel lift, and the verdict with
-/// the criteria that failed.
+/// Where one run of a series or search goes: its sub-directory, the manoeuvre's name, road and
+/// recording, and the inputs for its `summary.json`.
+struct Sub<'a> {
+    dir: &'a str,
+    name: &'a str,
+    road: &'a RoadSurface,
+    rec: Option<&'a Recording>,
+    inputs: serde_json::Value,
+}
+
+/// One run of a series or search: its metrics and verdicts, and its outputs (summary.json,
+/// telemetry.csv, figures) in `out/<sub.dir>/`, its recording under `<name>/<sub.dir>/`.
+fn write_run(
+    a: &Args,
+    spec: &ManoeuvreSpec,
+    vehicle: &Vehicle,
+    out: &Path,
+    sub: Sub,
+    course: &Course,
+    telemetry: &Telemetry,
+) -> Result<(Metrics, Vec<Verdict>)> {
+    let started = std::time::Instant::now();
+    let dir = out.join(sub.dir);
+    let metrics = ridelab::metrics::compute(vehicle, course, telemetry);
+    let verdicts = ridelab::metrics::verdicts(&spec.criteria, &metrics);
+    let every = (1.0 / (a.telemetry_rate_hz * telemetry.dt_s)).round().max(1.0) as usize;
+    ridelab::output::write_telemetry(&dir.join("telemetry.csv"), telemetry, every)?;
+    ridelab::output::write_figures(&dir, course, telemetry, &metrics)?;
+    if let Some(rec) = sub.rec {
+        let prefix = format!("{}/{}", sub.name, sub.dir);
+        rec.log_run(&prefix, vehicle, sub.road, (course, telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
+    }
+    let wall = started.elapsed().as_secs_f64();
+    ridelab::output::write_summary(&dir.join("summary.json"), sub.inputs, &metrics, &verdicts, wall)?;
+    Ok((metrics, verdicts))
+}
+
+/// An ISO 3888 entry-speed search: the speeds in ascending order until the first failure (or
+/// all of them with `continue_after_failure`), each run's outputs in its sub-directory
+/// `NN_<speed>kmh/`, every run in the one recording.rrd under `<manoeuvre>/NN_<speed>kmh/`, and
+/// the search's summary.json on top.
+fn run_search(
+    a: &Args,
+    spec: &ManoeuvreSpec,
+    vehicle: &Vehicle,
+    out: &Path,
+    started: std::time::Instant,
+) -> Result<()> {
+    let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+    let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
+    let rec = if a.no_recording { None } else { Some(Recording::create(&out.join("recording.rrd"), "ridelab run")?) };
+    let inputs = serde_json::json!({
+        "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
+    });
+    let mut runs = Vec::new();
+    let outcome = ridelab::manoeuvre::run_speed_search(spec, &a.manoeuvre, vehicle, |speed, course, telemetry| {
+        let mut one = inputs.clone();
+        one["entry_speed"] = serde_json::json!(speed);
+        let sub = Sub { dir: &speed.dir_name(), name: &name, road: &road, rec: rec.as_ref(), inputs: one };
+        let (metrics, verdicts) = write_run(a, spec, vehicle, out, sub, &course, &telemetry)?;
+        let run = SpeedRun::new(speed, &metrics, verdicts);
+        let pass = run.pass;
+        runs.push(run);
+        Ok(pass)
+    })?;
+    if let Some(rec) = rec {
+        rec.finish()?;
+    }
+    let search = SpeedSearchResult::new(&outcome, runs, spec.criteria.min_passing_entry_kmh);
+    let wall = started.elapsed().as_secs_f64();
+    ridelab::output::write_search_summary(&out.join("summary.json"), inputs, &search, wall)?;
+    println!(
+        "{} ({}): entry-speed search, {} speeds planned ({} to {})",
+        spec.name,
+        a.manoeuvre.display(),
+        search.planned.len(),
+        search.planned[0].label(),
+        search.planned[search.planned.len() - 1].label()
+    );
+    print_search(&search);
+    println!("wrote {} (one sub-directory per speed)", out.display());
+    Ok(())
+}
+
+/// One row per speed: measured entry speed, ending, two-wheel lift, the verdict and the cones
+/// hit; then the result against the required speed.
+fn print_search(s: &SpeedSearchResult) {
+    println!("  {:<11} {:>12} {:<11} {:>9} {:>8}  result", "entry speed", "measured", "ending", "lift (m)", "roll");
+    for r in &s.runs {
+        let measured = r.measured_entry_kmh.map_or_else(|| "-".to_string(), |v| format!("{v:.1} km/h"));
+        let mut result = if r.pass { "pass".to_string() } else { format!("fail ({})", r.failed().join(", ")) };
+        if !r.cone_hits.is_empty() {
+            let cones: Vec<String> = r.cone_hits.iter().map(|h| h.cone.label()).collect();
+            result += &format!("; cones hit: {}", cones.join(", "));
+        }
+        println!(
+            "  {:<11} {:>12} {:<11} {:>9.4} {:>4.1} deg  {}",
+            r.speed.label(),
+            measured,
+            r.ending,
+            r.max_two_wheel_lift_m,
+            r.max_abs_roll_deg,
+            result
+        );
+    }
+    if let Some(why) = &s.stopped_early {
+        println!("search stopped: {why}");
+    }
+    if !s.passing_above_failure_kmh.is_empty() {
+        let above: Vec<String> = s.passing_above_failure_kmh.iter().map(|v| format!("{v:.1}")).collect();
+        println!("passed again above the first failure at {} km/h (not counted)", above.join(", "));
+    }
+    if s.first_failure_kmh.is_none() {
+        println!("every speed passed: the limit lies above the search's last speed");
+    }
+    let result = s.max_passing_entry_kmh.map_or_else(|| "none".to_string(), |v| format!("{v:.1} km/h"));
+    println!(
+        "max passing entry speed {result} (required {:.1} km/h): {}",
+        s.required_entry_kmh,
+        if s.pass { "pass" } else { "FAIL" }
+    );
+}
+
+/// One row per amplitude and direction: ending, the FMVSS 126 measures, two-wheel lift, and the
+/// verdict with the criteria that failed; then the verdict per direction and over both.
 fn print_series(s: &SeriesResult) {
     println!(
-        "  {:<20} {:<11} {:>10} {:>10} {:>13} {:>10}  result",
+        "  {:<26} {:<11} {:>10} {:>10} {:>13} {:>10}  result",
         "amplitude", "ending", "ratio 1.00", "ratio 1.75", "lat. 1.07 (m)", "lift (m)"
     );
     for r in &s.runs {
@@ -196,7 +315,7 @@ fn print_series(s: &SeriesResult) {
         let num = |x: Option<f64>| x.map_or_else(|| "-".to_string(), |x| format!("{x:.3}"));
         let failed: Vec<&str> = r.verdicts.iter().filter(|v| !v.pass).map(|v| v.criterion.as_str()).collect();
         println!(
-            "  {:<20} {:<11} {:>10} {:>10} {:>13} {:>10.4}  {}",
+            "  {:<26} {:<11} {:>10} {:>10} {:>13} {:>10.4}  {}",
             r.amplitude.label(),
             r.ending,
             num(f.map(|f| f.yaw_rate_ratio_1_00_s)),
@@ -209,5 +328,8 @@ fn print_series(s: &SeriesResult) {
     if let Some(why) = &s.stopped_early {
         println!("series stopped early: {why}");
     }
-    println!("series {}", if s.pass { "pass" } else { "FAIL" });
+    let verdict = |pass: bool| if pass { "pass" } else { "FAIL" };
+    let each: Vec<String> =
+        s.pass_by_direction().iter().map(|(d, p)| format!("{} {}", d.name(), verdict(*p))).collect();
+    println!("series {} ({})", verdict(s.pass), each.join(", "));
 }
