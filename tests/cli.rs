@@ -252,3 +252,20 @@ fn bad_input_gives_one_line_naming_file_key_and_reason() {
     let e = ridelab::curves::CurvesFile::load(&curves).unwrap_err().to_string();
     assert!(e.contains("curves.toml") && e.contains("front.spring_scale"), "{e}");
 }
+
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    // `ridelab ... | head -1`: the reader has gone before ridelab prints (here: closed at once);
+    // ridelab must stop without a panic message (Unix filters end on SIGPIPE).
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .args(["check", "manoeuvres/sis.toml"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked") && out.status.code() != Some(101), "{:?}: {err}", out.status);
+}
