@@ -1,28 +1,14 @@
 //! The `ridelab` binary end to end: every subcommand's happy path, and bad input giving one
 //! line that names the file, the key and the reason, with a non-zero exit and no panic.
 
+mod common;
+
+use common::{fails_with, ridelab};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn ridelab(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ridelab")).args(args).output().expect("binary runs")
-}
-
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ridelab-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-/// Asserts a clean failure: non-zero exit, one line on stderr containing every `needle`.
-fn fails_with(out: &Output, needles: &[&str]) {
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "should fail: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "one line expected: {err}");
-    for n in needles {
-        assert!(err.contains(n), "`{n}` missing from: {err}");
-    }
+    common::scratch("cli", name)
 }
 
 /// A copy of the van with `from` replaced by `to`.

@@ -1,6 +1,8 @@
 //! The rapier3d full vehicle against independent references: statics (sum of tyre loads = m g,
 //! axle split from the CoG position), the linearised ride model, and rest states.
 
+mod common;
+
 use ridelab::road::RoadSurface;
 use ridelab::sim::{Inputs, SimOptions, Simulation, StartPose};
 use ridelab::vehicle::{GRAVITY_M_S2, Vehicle};
@@ -148,17 +150,7 @@ fn broken_copy(name: &str, file: &str, from: &str, to: &str) -> std::path::PathB
 }
 
 fn inspect_fails_with(toml: &Path, needles: &[&str]) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ridelab"))
-        .args(["inspect", "--vehicle", toml.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "should fail: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    for n in needles {
-        assert!(err.contains(n), "`{n}` missing from: {err}");
-    }
+    common::fails_with(&common::ridelab(&["inspect", "--vehicle", toml.to_str().unwrap()]), needles);
 }
 
 #[test]

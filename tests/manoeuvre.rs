@@ -5,6 +5,9 @@
 //! against left first on the symmetric van; the ISO 3888 entry-speed search against its speeds
 //! worked by hand and single-speed runs.
 
+mod common;
+
+use common::{fails_with, ridelab};
 use ridelab::driver::SteeringRobot;
 use ridelab::manoeuvre::{
     AmplitudeSeries, ManoeuvreSpec, SearchOutcome, SearchSpeed, SpeedSearch, SteerDirection, SteeringSpec, Telemetry,
@@ -87,35 +90,21 @@ fn a_rollover_ends_the_run_with_a_rollover_result() {
 
 #[test]
 fn bad_manoeuvre_files_name_the_key() {
-    let dir = std::env::temp_dir().join(format!("ridelab-man-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string("manoeuvres/iso3888-1.toml").unwrap();
+    let dir = scratch("bad");
+    let out = dir.join("out");
+    let src = "manoeuvres/iso3888-1.toml";
     for (name, from, to, needles) in [
-        ("unknown.toml", "max_time_s = 40.0", "max_time_s = 40.0\nmax_tme_s = 3.0", vec!["unknown.toml", "max_tme_s"]),
-        ("narrow.toml", "width_m = 16.0", "width_m = 8.0", vec!["narrow.toml", "road.width_m", "3.5 m"]),
-        ("speed.toml", "target_kmh = 80.0", "target_kmh = -80.0", vec!["speed.toml", "speed.target_kmh"]),
-        ("rough.toml", "to_m = 170.0", "to_m = 900.0", vec!["rough.toml", "road.rough"]),
+        ("unknown.toml", "max_time_s = 40.0", "max_time_s = 40.0\nmax_tme_s = 3.0", vec!["max_tme_s"]),
+        ("narrow.toml", "width_m = 16.0", "width_m = 8.0", vec!["road.width_m", "3.5 m"]),
+        ("speed.toml", "target_kmh = 80.0", "target_kmh = -80.0", vec!["speed.target_kmh"]),
+        ("rough.toml", "to_m = 170.0", "to_m = 900.0", vec!["road.rough"]),
     ] {
-        let p = dir.join(name);
-        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_ridelab"))
-            .args(["run", p.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()])
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success() && !err.contains("panicked"), "{err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-        for n in needles {
-            assert!(err.contains(n), "`{n}` missing from {err}");
-        }
+        let p = common::edited_copy(&dir, src, name, from, to);
+        let o = ridelab(&["run", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        fails_with(&o, &[&[name][..], &needles].concat());
     }
     // A missing manoeuvre file.
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ridelab"))
-        .args(["run", "manoeuvres/none.toml"])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && err.contains("none.toml") && err.contains("cannot read"), "{err}");
+    fails_with(&ridelab(&["run", "manoeuvres/none.toml"]), &["none.toml", "cannot read"]);
 }
 
 #[test]
@@ -224,13 +213,7 @@ fn fishhook_at_50_mph_completes_and_reports_roll_and_wheel_lift() {
 
 /// A scratch directory for this test binary.
 fn scratch(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("ridelab-man-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn ridelab(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_ridelab")).args(args).output().unwrap()
+    common::scratch("man", name)
 }
 
 #[test]
@@ -700,62 +683,76 @@ fn run_and_check_report_the_series_per_amplitude() {
 #[test]
 fn bad_series_and_step_criteria_name_the_file_and_key() {
     let dir = scratch("bad-series");
-    let swd = std::fs::read_to_string("manoeuvres/sine-with-dwell.toml").unwrap();
-    let step = std::fs::read_to_string("manoeuvres/step-steer.toml").unwrap();
-    let ride = std::fs::read_to_string("manoeuvres/ride.toml").unwrap();
-    for (name, text, from, to, key) in [
-        ("step0.toml", &swd, "step_sis_multiple = 0.5", "step_sis_multiple = 0.0", "steering.series.step_sis_multiple"),
-        (
-            "stepneg.toml",
-            &swd,
-            "step_sis_multiple = 0.5",
-            "step_sis_multiple = -0.5",
-            "steering.series.step_sis_multiple",
-        ),
-        ("backwards.toml", &swd, "to_sis_multiple = 6.5", "to_sis_multiple = 1.0", "steering.series.to_sis_multiple"),
-        ("both.toml", &swd, "{ sis_file", "{ sis_multiple = 2.0, sis_file", "steering.amplitude"),
-        ("unknown.toml", &swd, "min_last_deg", "min_lst_deg", "min_lst_deg"),
-        ("nodir.toml", &swd, "directions = [\"left\", \"right\"]", "directions = []", "steering.series.directions"),
-        (
-            "twice.toml",
-            &swd,
-            "directions = [\"left\", \"right\"]",
-            "directions = [\"left\", \"left\"]",
-            "steering.series.directions",
-        ),
-        (
-            "updir.toml",
-            &swd,
-            "directions = [\"left\", \"right\"]",
-            "directions = [\"up\"]",
-            "steering: unknown variant `up`",
-        ),
-        (
-            "negative.toml",
-            &step,
-            "max_yaw_rate_overshoot = 0.25",
-            "max_yaw_rate_overshoot = -1.0",
-            "criteria.max_yaw_rate_overshoot",
-        ),
-        (
-            "notstep.toml",
-            &ride,
-            "no_two_wheel_lift = true",
-            "no_two_wheel_lift = true\nmax_yaw_rate_response_time_s = 0.3",
-            "criteria.max_yaw_rate_response_time_s",
-        ),
-    ] {
-        assert!(text.contains(from), "{from}");
-        let p = dir.join(name);
-        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
-        for cmd in ["run", "check"] {
-            let o = ridelab(&[cmd, p.to_str().unwrap()]);
-            let err = String::from_utf8_lossy(&o.stderr);
-            assert!(!o.status.success() && !err.contains("panicked"), "{err}");
-            assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-            assert!(err.contains(name) && err.contains(key), "`{name}`, `{key}` missing from {err}");
-        }
-    }
+    common::bad_files_fail(
+        &dir,
+        &["run", "check"],
+        &[
+            (
+                "step0.toml",
+                "manoeuvres/sine-with-dwell.toml",
+                "step_sis_multiple = 0.5",
+                "step_sis_multiple = 0.0",
+                "steering.series.step_sis_multiple",
+            ),
+            (
+                "stepneg.toml",
+                "manoeuvres/sine-with-dwell.toml",
+                "step_sis_multiple = 0.5",
+                "step_sis_multiple = -0.5",
+                "steering.series.step_sis_multiple",
+            ),
+            (
+                "backwards.toml",
+                "manoeuvres/sine-with-dwell.toml",
+                "to_sis_multiple = 6.5",
+                "to_sis_multiple = 1.0",
+                "steering.series.to_sis_multiple",
+            ),
+            (
+                "both.toml",
+                "manoeuvres/sine-with-dwell.toml",
+                "{ sis_file",
+                "{ sis_multiple = 2.0, sis_file",
+                "steering.amplitude",
+            ),
+            ("unknown.toml", "manoeuvres/sine-with-dwell.toml", "min_last_deg", "min_lst_deg", "min_lst_deg"),
+            (
+                "nodir.toml",
+                "manoeuvres/sine-with-dwell.toml",
+                "directions = [\"left\", \"right\"]",
+                "directions = []",
+                "steering.series.directions",
+            ),
+            (
+                "twice.toml",
+                "manoeuvres/sine-with-dwell.toml",
+                "directions = [\"left\", \"right\"]",
+                "directions = [\"left\", \"left\"]",
+                "steering.series.directions",
+            ),
+            (
+                "updir.toml",
+                "manoeuvres/sine-with-dwell.toml",
+                "directions = [\"left\", \"right\"]",
+                "directions = [\"up\"]",
+                "steering: unknown variant `up`",
+            ),
+            (
+                "negative.toml",
+                "manoeuvres/step-steer.toml",
+                "max_yaw_rate_overshoot = 0.25",
+                "max_yaw_rate_overshoot = -1.0",
+                "criteria.max_yaw_rate_overshoot",
+            ),
+            (
+                "notstep.toml",
+                "manoeuvres/ride.toml",
+                "no_two_wheel_lift = true",
+                "no_two_wheel_lift = true\nmax_yaw_rate_response_time_s = 0.3",
+                "criteria.max_yaw_rate_response_time_s",
+            ),
+        ],
+    );
 }
 
 #[test]
@@ -795,30 +792,35 @@ fn constant_radius_gradients_agree_with_inspect_within_10_percent() {
 #[test]
 fn bad_constant_radius_files_name_the_file_and_key() {
     let dir = scratch("bad-circle");
-    let cr = std::fs::read_to_string("manoeuvres/constant-radius.toml").unwrap();
-    let ride = std::fs::read_to_string("manoeuvres/ride.toml").unwrap();
-    for (name, text, from, to, key) in [
-        ("small_road.toml", &cr, "width_m = 110.0", "width_m = 60.0", "road.width_m"),
-        ("radius.toml", &cr, "radius_m = 40.0", "radius_m = 2.0", "course.radius_m"),
-        ("ramp.toml", &cr, "ramp_kmh_per_s = 0.4", "ramp_kmh_per_s = -0.4", "speed.ramp_kmh_per_s"),
-        ("ramp_to.toml", &cr, "ramp_to_kmh = 47.0", "ramp_to_kmh = 5.0", "speed.ramp_to_kmh"),
-        (
-            "not_circle.toml",
-            &ride,
-            "no_two_wheel_lift = true",
-            "no_two_wheel_lift = true\nmax_roll_gradient_deg_per_g = 6.0",
-            "criteria.max_roll_gradient_deg_per_g",
-        ),
-    ] {
-        assert!(text.contains(from), "{from}");
-        let p = dir.join(name);
-        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
-        let o = ridelab(&["run", p.to_str().unwrap()]);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(!o.status.success() && !err.contains("panicked"), "{err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-        assert!(err.contains(name) && err.contains(key), "`{name}`, `{key}` missing from {err}");
-    }
+    common::bad_files_fail(
+        &dir,
+        &["run"],
+        &[
+            ("small_road.toml", "manoeuvres/constant-radius.toml", "width_m = 110.0", "width_m = 60.0", "road.width_m"),
+            ("radius.toml", "manoeuvres/constant-radius.toml", "radius_m = 40.0", "radius_m = 2.0", "course.radius_m"),
+            (
+                "ramp.toml",
+                "manoeuvres/constant-radius.toml",
+                "ramp_kmh_per_s = 0.4",
+                "ramp_kmh_per_s = -0.4",
+                "speed.ramp_kmh_per_s",
+            ),
+            (
+                "ramp_to.toml",
+                "manoeuvres/constant-radius.toml",
+                "ramp_to_kmh = 47.0",
+                "ramp_to_kmh = 5.0",
+                "speed.ramp_to_kmh",
+            ),
+            (
+                "not_circle.toml",
+                "manoeuvres/ride.toml",
+                "no_two_wheel_lift = true",
+                "no_two_wheel_lift = true\nmax_roll_gradient_deg_per_g = 6.0",
+                "criteria.max_roll_gradient_deg_per_g",
+            ),
+        ],
+    );
 }
 
 #[test]
@@ -995,52 +997,49 @@ fn run_and_check_report_the_speed_search_per_speed() {
 #[test]
 fn bad_speed_searches_name_the_file_and_key() {
     let dir = scratch("bad-search");
-    let iso = std::fs::read_to_string("manoeuvres/iso3888-2.toml").unwrap();
-    let ride = std::fs::read_to_string("manoeuvres/ride.toml").unwrap();
     let search = "search = { from_kmh = 40.0, step_kmh = 2.0, to_kmh = 70.0 }";
-    for (name, text, from, to, key) in [
-        ("step0.toml", &iso, "step_kmh = 2.0", "step_kmh = 0.0", "speed.search.step_kmh"),
-        ("stepneg.toml", &iso, "step_kmh = 2.0", "step_kmh = -2.0", "speed.search.step_kmh"),
-        ("backwards.toml", &iso, "to_kmh = 70.0", "to_kmh = 30.0", "speed.search.to_kmh"),
-        ("slow.toml", &iso, "from_kmh = 40.0", "from_kmh = 0.5", "speed.search.from_kmh"),
-        ("fast.toml", &iso, "to_kmh = 70.0", "to_kmh = 300.0", "speed.search.to_kmh"),
-        ("many.toml", &iso, "step_kmh = 2.0", "step_kmh = 0.1", "speed.search"),
-        ("unknown.toml", &iso, "step_kmh", "stp_kmh", "stp_kmh"),
-        ("both.toml", &iso, search, &format!("{search}\ntarget_kmh = 50.0"), "speed.target_kmh"),
-        ("neither.toml", &iso, search, "", "speed.target_kmh"),
-        (
-            "min.toml",
-            &iso,
-            "min_passing_entry_kmh = 50.0",
-            "min_passing_entry_kmh = 80.0",
-            "criteria.min_passing_entry_kmh",
-        ),
-        (
-            "straight.toml",
-            &ride,
-            "target_kmh = 72.0",
-            "search = { from_kmh = 60.0, step_kmh = 2.0, to_kmh = 70.0 }",
-            "speed.search",
-        ),
-        (
-            "nosearch.toml",
-            &ride,
-            "no_two_wheel_lift = true",
-            "no_two_wheel_lift = true\nmin_passing_entry_kmh = 50.0",
-            "criteria.min_passing_entry_kmh",
-        ),
-    ] {
-        assert!(text.contains(from), "{from}");
-        let p = dir.join(name);
-        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
-        for cmd in ["run", "check"] {
-            let o = ridelab(&[cmd, p.to_str().unwrap()]);
-            let err = String::from_utf8_lossy(&o.stderr);
-            assert!(!o.status.success() && !err.contains("panicked"), "{err}");
-            assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-            assert!(err.contains(name) && err.contains(key), "`{name}`, `{key}` missing from {err}");
-        }
-    }
+    common::bad_files_fail(
+        &dir,
+        &["run", "check"],
+        &[
+            ("step0.toml", "manoeuvres/iso3888-2.toml", "step_kmh = 2.0", "step_kmh = 0.0", "speed.search.step_kmh"),
+            ("stepneg.toml", "manoeuvres/iso3888-2.toml", "step_kmh = 2.0", "step_kmh = -2.0", "speed.search.step_kmh"),
+            ("backwards.toml", "manoeuvres/iso3888-2.toml", "to_kmh = 70.0", "to_kmh = 30.0", "speed.search.to_kmh"),
+            ("slow.toml", "manoeuvres/iso3888-2.toml", "from_kmh = 40.0", "from_kmh = 0.5", "speed.search.from_kmh"),
+            ("fast.toml", "manoeuvres/iso3888-2.toml", "to_kmh = 70.0", "to_kmh = 300.0", "speed.search.to_kmh"),
+            ("many.toml", "manoeuvres/iso3888-2.toml", "step_kmh = 2.0", "step_kmh = 0.1", "speed.search"),
+            ("unknown.toml", "manoeuvres/iso3888-2.toml", "step_kmh", "stp_kmh", "stp_kmh"),
+            (
+                "both.toml",
+                "manoeuvres/iso3888-2.toml",
+                search,
+                &format!("{search}\ntarget_kmh = 50.0"),
+                "speed.target_kmh",
+            ),
+            ("neither.toml", "manoeuvres/iso3888-2.toml", search, "", "speed.target_kmh"),
+            (
+                "min.toml",
+                "manoeuvres/iso3888-2.toml",
+                "min_passing_entry_kmh = 50.0",
+                "min_passing_entry_kmh = 80.0",
+                "criteria.min_passing_entry_kmh",
+            ),
+            (
+                "straight.toml",
+                "manoeuvres/ride.toml",
+                "target_kmh = 72.0",
+                "search = { from_kmh = 60.0, step_kmh = 2.0, to_kmh = 70.0 }",
+                "speed.search",
+            ),
+            (
+                "nosearch.toml",
+                "manoeuvres/ride.toml",
+                "no_two_wheel_lift = true",
+                "no_two_wheel_lift = true\nmin_passing_entry_kmh = 50.0",
+                "criteria.min_passing_entry_kmh",
+            ),
+        ],
+    );
     // A search is one run per speed: `run()` of the library refuses it, naming the key.
     let file = Path::new("manoeuvres/iso3888-2.toml");
     let spec = ManoeuvreSpec::load(file).unwrap();

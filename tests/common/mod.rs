@@ -1,0 +1,50 @@
+//! Helpers shared by the integration tests: running the binary, scratch directories, and the
+//! bad-input contract (non-zero exit, one line on stderr naming file and key, no panic).
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Runs the `ridelab` binary with `args`.
+pub fn ridelab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ridelab")).args(args).output().expect("binary runs")
+}
+
+/// A fresh scratch directory for one test (per process, so parallel test binaries do not meet).
+pub fn scratch(suite: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ridelab-{suite}-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Asserts a clean failure: non-zero exit, no panic, one line on stderr containing every `needle`.
+pub fn fails_with(out: &Output, needles: &[&str]) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "should fail: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line expected: {err}");
+    for n in needles {
+        assert!(err.contains(n), "`{n}` missing from: {err}");
+    }
+}
+
+/// Writes `dir/name`: the file `source` with the first `from` replaced by `to`.
+pub fn edited_copy(dir: &Path, source: &str, name: &str, from: &str, to: &str) -> PathBuf {
+    let text = std::fs::read_to_string(source).unwrap();
+    assert!(text.contains(from), "`{from}` not in {source}");
+    let p = dir.join(name);
+    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+    p
+}
+
+/// For each case `(name, source, from, to, key)`, the edited copy of `source` fails every
+/// command of `commands` (run as `ridelab COMMAND FILE`) with one line naming the file and `key`.
+pub fn bad_files_fail(dir: &Path, commands: &[&str], cases: &[(&str, &str, &str, &str, &str)]) {
+    for &(name, source, from, to, key) in cases {
+        let p = edited_copy(dir, source, name, from, to);
+        for cmd in commands {
+            fails_with(&ridelab(&[cmd, p.to_str().unwrap()]), &[name, key]);
+        }
+    }
+}
