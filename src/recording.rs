@@ -2,7 +2,9 @@
 //! time series on the `sim_time` timeline and PSDs on a `frequency_mhz` sequence timeline.
 //!
 //! Entity layout, under a prefix (`default/`, `optimised/`, or the run's name):
-//! - `world` (static): `ViewCoordinates` right-handed z-up;
+//! - `/` (static): `ViewCoordinates` right-handed z-up, where every 3D view finds it whatever its
+//!   origin (the viewer looks at the origin and its ancestors, so `world` reached no view of the
+//!   `<p>/world` trees);
 //! - `<p>/world/road` (static): road surface mesh, 1 m x 0.5 m cells;
 //! - `<p>/world/cones` (static): cone points; `<p>/world/path` (static): reference path;
 //! - `<p>/world/chassis` (`sim_time`): chassis pose; `<p>/world/chassis/body` (static): box;
@@ -42,7 +44,7 @@ impl Recording {
     /// Creates `path` (an `.rrd` file).
     pub fn create(path: &Path, application_id: &'static str) -> Result<Recording> {
         let rec = Self::open(path, rerun::RecordingStreamBuilder::new(application_id))?;
-        rec.rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()).map_err(|e| rr_error(path, e))?;
+        rec.rec.log_static("/", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()).map_err(|e| rr_error(path, e))?;
         Ok(rec)
     }
 

@@ -38,7 +38,7 @@ fn recording_decodes_and_holds_the_documented_entities() {
         }
     }
     for e in [
-        "/world",
+        "/",
         "/default/ride/world/road",
         "/default/ride/world/path",
         "/default/ride/world/chassis",
