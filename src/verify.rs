@@ -66,18 +66,26 @@ fn rows(m: &Metrics) -> Vec<(String, f64)> {
 pub const SCENE_EVERY: usize = 10;
 
 /// Writes `recording.rrd` with every comparison: entity trees `default/<manoeuvre>/...` and
-/// `optimised/<manoeuvre>/...`, so the two overlay in the viewer.
+/// `optimised/<manoeuvre>/...`, so the two overlay in the viewer; its default blueprint has a tab
+/// per manoeuvre overlaying both runs.
 pub fn write_recording(dir: &Path, vehicle: &Vehicle, curves: &CurvesFile, comparisons: &[Comparison]) -> Result<()> {
-    let rec = crate::recording::Recording::create(&dir.join("recording.rrd"), "ridelab verify")?;
+    use crate::recording::{Overlay, Recording, run_blueprint};
+    let tabs: Vec<Overlay> = comparisons
+        .iter()
+        .map(|c| {
+            let stem = c.file.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+            Overlay { prefixes: vec![format!("default/{stem}"), format!("optimised/{stem}")], name: stem }
+        })
+        .collect();
+    let rec = Recording::create_with_blueprint(&dir.join("recording.rrd"), "ridelab verify", run_blueprint(&tabs))?;
     let optimised = curves.apply(vehicle);
-    for c in comparisons {
+    for (c, tab) in comparisons.iter().zip(&tabs) {
         let spec = ManoeuvreSpec::load(&c.file)?;
         let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
-        let stem = c.file.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
         let (c0, t0, m0) = &c.default;
-        rec.log_run(&format!("default/{stem}"), vehicle, &road, (c0, t0, m0), SCENE_EVERY)?;
+        rec.log_run(&tab.prefixes[0], vehicle, &road, (c0, t0, m0), SCENE_EVERY)?;
         let (c1, t1, m1) = &c.optimised;
-        rec.log_run(&format!("optimised/{stem}"), &optimised, &road, (c1, t1, m1), SCENE_EVERY)?;
+        rec.log_run(&tab.prefixes[1], &optimised, &road, (c1, t1, m1), SCENE_EVERY)?;
     }
     rec.finish()
 }

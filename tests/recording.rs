@@ -1,6 +1,7 @@
 //! Rerun recordings decode with rerun's own decoder (re_log_encoding) and hold the documented
 //! entities (README "Recording layout"): a short run's, and those of `ridelab optimise` (one row
-//! per `history.csv` row) and `ridelab grid` (the map equal to `grid.csv`).
+//! per `history.csv` row) and `ridelab grid` (the map equal to `grid.csv`); the blueprints of
+//! `ridelab run`, its FMVSS 126 series and `verify` show only entities the recordings hold.
 
 use re_chunk::Chunk;
 use ridelab::manoeuvre::{ManoeuvreSpec, run};
@@ -72,21 +73,130 @@ fn scratch(name: &str) -> PathBuf {
     d
 }
 
+/// A decoded recording: its data chunks, its blueprint's chunks, and the blueprint activation
+/// commands as (make_active, make_default) with the number of data chunks that came before each.
+struct Decoded {
+    data: Vec<Chunk>,
+    blueprint: Vec<Chunk>,
+    activations: Vec<(bool, bool, usize)>,
+}
+
+fn decode_all(path: &Path) -> Decoded {
+    let reader = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    let mut d = Decoded { data: Vec::new(), blueprint: Vec::new(), activations: Vec::new() };
+    for msg in re_log_encoding::DecoderApp::decode_eager(reader).expect("an rrd file") {
+        match msg.expect("decodes") {
+            re_log_types::LogMsg::ArrowMsg(store, arrow) => {
+                let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
+                match store.kind() {
+                    re_log_types::StoreKind::Recording => d.data.push(chunk),
+                    re_log_types::StoreKind::Blueprint => d.blueprint.push(chunk),
+                }
+            }
+            re_log_types::LogMsg::BlueprintActivationCommand(c) => {
+                d.activations.push((c.make_active, c.make_default, d.data.len()));
+            }
+            re_log_types::LogMsg::SetStoreInfo(_) => {}
+        }
+    }
+    d
+}
+
 /// The recording's data chunks (the blueprint's left out) and whether it carries a default
 /// blueprint.
 fn decode(path: &Path) -> (Vec<Chunk>, bool) {
-    let reader = std::io::BufReader::new(std::fs::File::open(path).unwrap());
-    let (mut chunks, mut blueprint) = (Vec::new(), false);
-    for msg in re_log_encoding::DecoderApp::decode_eager(reader).expect("an rrd file") {
-        match msg.expect("decodes") {
-            re_log_types::LogMsg::ArrowMsg(store, arrow) if store.kind() == re_log_types::StoreKind::Recording => {
-                chunks.push(Chunk::from_arrow_msg(&arrow).expect("a chunk"));
+    let d = decode_all(path);
+    (d.data, d.activations.iter().any(|a| a.1))
+}
+
+/// One view of a blueprint: class, origin and content expressions.
+#[derive(Debug)]
+struct View {
+    class: String,
+    name: String,
+    origin: String,
+    contents: Vec<String>,
+}
+
+/// The values of a string-like component of `chunks` at `entity`.
+fn strings<C: rerun::Component>(
+    chunks: &[Chunk],
+    entity: &str,
+    component: &'static str,
+    f: fn(&C) -> String,
+) -> Vec<String> {
+    of(chunks, entity)
+        .iter()
+        .flat_map(|c| c.iter_component::<C>(component.into()))
+        .flat_map(|s| s.iter().map(f).collect::<Vec<_>>())
+        .collect()
+}
+
+/// The views of a blueprint, after checking that each sits in a container of the layout, and the
+/// time panel's timeline.
+fn blueprint_views(blueprint: &[Chunk]) -> (Vec<View>, Option<String>) {
+    use rerun::blueprint::components::{IncludedContent, QueryExpression, TimelineName, ViewClass, ViewOrigin};
+    let paths: BTreeSet<String> = blueprint.iter().map(|c| c.entity_path().to_string()).collect();
+    let included: BTreeSet<String> = paths
+        .iter()
+        .filter(|p| p.starts_with("/container/"))
+        .flat_map(|p| strings::<IncludedContent>(blueprint, p, "ContainerBlueprint:contents", |c| c.0.to_string()))
+        .map(|p| format!("/{}", p.trim_start_matches('/')))
+        .collect();
+    let mut views = Vec::new();
+    for p in paths.iter().filter(|p| p.starts_with("/view/") && p.matches('/').count() == 2) {
+        assert!(included.contains(p), "{p} is in no container");
+        let class = strings::<ViewClass>(blueprint, p, "ViewBlueprint:class_identifier", |c| c.0.to_string());
+        let name = strings::<rerun::components::Name>(blueprint, p, "ViewBlueprint:display_name", |c| c.0.to_string());
+        let origin = strings::<ViewOrigin>(blueprint, p, "ViewBlueprint:space_origin", |c| c.0.to_string());
+        let contents = strings::<QueryExpression>(blueprint, &format!("{p}/ViewContents"), "ViewContents:query", |c| {
+            c.0.to_string()
+        });
+        assert!(class.len() == 1 && origin.len() == 1 && name.len() == 1, "{p}: {class:?} {origin:?} {name:?}");
+        views.push(View { class: class[0].clone(), name: name[0].clone(), origin: origin[0].clone(), contents });
+    }
+    let timeline =
+        strings::<TimelineName>(blueprint, "/time_panel", "TimePanelBlueprint:timeline", |t| t.0.to_string());
+    (views, timeline.into_iter().next())
+}
+
+/// Checks that every view's origin and every content expression of `blueprint` resolve to entities
+/// `data` holds (an expression `<path>/**` to at least one entity at or below `<path>`), and that
+/// the time panel's timeline is one of the data's; returns the views.
+fn check_blueprint(data: &[Chunk], blueprint: &[Chunk]) -> Vec<View> {
+    let entities: BTreeSet<String> = data.iter().map(|c| c.entity_path().to_string()).collect();
+    let under = |root: &str| {
+        let root = root.trim_end_matches('/');
+        entities.iter().any(|e| e == root || root.is_empty() || e.starts_with(&format!("{root}/")))
+    };
+    let (views, timeline) = blueprint_views(blueprint);
+    assert!(!views.is_empty(), "a blueprint with views");
+    for v in &views {
+        assert!(
+            entities.contains(&v.origin) || under(&v.origin),
+            "{}: origin {} not in the recording",
+            v.name,
+            v.origin
+        );
+        assert!(!v.contents.is_empty(), "{}: no contents", v.name);
+        for q in &v.contents {
+            let q = q.trim();
+            if q.starts_with('-') {
+                continue;
             }
-            re_log_types::LogMsg::BlueprintActivationCommand(c) => blueprint |= c.make_default,
-            _ => {}
+            let q = q.trim_start_matches('+').trim().replace("$origin", v.origin.trim_end_matches('/'));
+            let resolves = match q.strip_suffix("/**") {
+                Some(root) => under(root),
+                None => entities.contains(&q),
+            };
+            assert!(resolves, "{} ({}): {q} resolves to no entity of the recording", v.name, v.class);
         }
     }
-    (chunks, blueprint)
+    let timelines: BTreeSet<String> =
+        data.iter().flat_map(|c| c.timelines().keys().map(|t| t.to_string()).collect::<Vec<_>>()).collect();
+    let timeline = timeline.expect("the time panel's timeline");
+    assert!(timelines.contains(&timeline), "time panel on {timeline}, not among {timelines:?}");
+    views
 }
 
 fn of<'a>(chunks: &'a [Chunk], entity: &str) -> Vec<&'a Chunk> {
@@ -225,4 +335,96 @@ fn grid_recording_holds_the_map() {
     assert_eq!(cells, n * n);
     assert!(!of(&chunks, "/grid/best").is_empty());
     assert!(of(&chunks, "/optimise/path").is_empty(), "no history in a grid recording");
+}
+
+// Blueprints of the run recordings (README "Recording layout").
+
+/// The views of one overlay: the 3D scene, the eight time-series plots and the two PSDs.
+const VIEWS_PER_TAB: usize = 11;
+
+/// Whether `view` holds entities of the run under `prefix`.
+fn shows(view: &View, prefix: &str) -> bool {
+    view.contents.iter().any(|q| q.trim_start_matches('+').trim().starts_with(&format!("/{prefix}/")))
+}
+
+#[test]
+fn run_recording_has_a_default_blueprint_of_its_entities() {
+    let d = scratch("run-blueprint");
+    ridelab(&["run", "manoeuvres/fishhook.toml", "--out", d.to_str().unwrap()]);
+    let rec = decode_all(&d.join("recording.rrd"));
+    // A default blueprint (not forced active), sent ahead of the data.
+    assert_eq!(rec.activations.len(), 1);
+    let (active, default, data_before) = rec.activations[0];
+    assert!(default && !active);
+    assert!(data_before <= 1, "the blueprint follows {data_before} data chunks");
+    let views = check_blueprint(&rec.data, &rec.blueprint);
+    assert_eq!(views.len(), VIEWS_PER_TAB, "{views:#?}");
+    let scene: Vec<&View> = views.iter().filter(|v| v.class == "3D").collect();
+    assert_eq!(scene.len(), 1);
+    assert_eq!(scene[0].contents, ["/fishhook/world/**"]);
+    assert_eq!(views.iter().filter(|v| v.class == "TimeSeries").count(), VIEWS_PER_TAB - 1);
+    // The z-up view coordinates reach the 3D view from its origin or an ancestor.
+    assert!(!of(&rec.data, &scene[0].origin).is_empty() || scene[0].origin == "/");
+    assert!(!of(&rec.data, "/").is_empty(), "view coordinates at the root");
+    for (title, entity) in [
+        ("roll angle (deg)", "/fishhook/series/roll_deg"),
+        ("tyre vertical load (N)", "/fishhook/series/tyre_fz_n/rl"),
+        ("suspension travel (mm)", "/fishhook/series/travel_mm/fr"),
+        ("handwheel angle (deg)", "/fishhook/series/handwheel_deg"),
+    ] {
+        let v = views.iter().find(|v| v.name == title).unwrap_or_else(|| panic!("{title} missing"));
+        assert!(v.contents.iter().any(|q| q == entity), "{title}: {:?}", v.contents);
+    }
+    assert!(views.iter().any(|v| v.contents.iter().any(|q| q == "/fishhook/psd/wheel_db/fl")));
+}
+
+#[test]
+fn series_recording_has_a_blueprint_of_the_amplitudes_run() {
+    let d = scratch("series-blueprint");
+    ridelab(&["run", "manoeuvres/sine-with-dwell.toml", "--out", d.to_str().unwrap()]);
+    let runs: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().is_dir())
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .collect();
+    assert!(!runs.is_empty());
+    let rec = decode_all(&d.join("recording.rrd"));
+    // Sent once the series is over, so activated as well.
+    assert_eq!(rec.activations.len(), 1);
+    assert!(rec.activations[0].0 && rec.activations[0].1);
+    let views = check_blueprint(&rec.data, &rec.blueprint);
+    // A tab overlaying every amplitude run, then one per amplitude.
+    assert_eq!(views.len(), VIEWS_PER_TAB * (runs.len() + 1));
+    for run in &runs {
+        let prefix = format!("sine-with-dwell/{run}");
+        assert_eq!(views.iter().filter(|v| shows(v, &prefix)).count(), 2 * VIEWS_PER_TAB, "{prefix}");
+    }
+}
+
+#[test]
+fn verify_recording_has_a_blueprint_overlaying_default_and_optimised() {
+    use ridelab::characteristic::Scales;
+    use ridelab::curves::{AxleCurves, CurvesFile};
+    let v = Vehicle::load(Path::new("vehicles/van.toml")).unwrap();
+    let mut curves = CurvesFile { vehicle: "vehicles/van.toml".into(), ..Default::default() };
+    curves.front = Some(AxleCurves::new("quarter", &v.spec.front, Scales { spring: 0.83, damper: 0.6 }, 2.0, 1.84));
+    let files = [PathBuf::from("manoeuvres/fishhook.toml"), PathBuf::from("manoeuvres/step-steer.toml")];
+    let c = ridelab::verify::compare(&v, &curves, &files).unwrap();
+    let d = scratch("verify-blueprint");
+    ridelab::verify::write_recording(&d, &v, &curves, &c).unwrap();
+    let rec = decode_all(&d.join("recording.rrd"));
+    assert_eq!(rec.activations.len(), 1);
+    assert!(rec.activations[0].1 && !rec.activations[0].0 && rec.activations[0].2 <= 1);
+    let views = check_blueprint(&rec.data, &rec.blueprint);
+    assert_eq!(views.len(), VIEWS_PER_TAB * files.len());
+    // Every view of a manoeuvre's tab overlays both runs, and only that manoeuvre's.
+    for stem in ["fishhook", "step-steer"] {
+        let tab: Vec<&View> = views.iter().filter(|v| shows(v, &format!("default/{stem}"))).collect();
+        assert_eq!(tab.len(), VIEWS_PER_TAB, "{stem}");
+        for view in tab {
+            assert!(shows(view, &format!("optimised/{stem}")), "{}: {:?}", view.name, view.contents);
+            assert_eq!(view.contents.len() % 2, 0, "{}: as many default as optimised paths", view.name);
+        }
+    }
 }

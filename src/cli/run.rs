@@ -4,6 +4,7 @@ use ridelab::Result;
 use ridelab::curves::CurvesFile;
 use ridelab::manoeuvre::ManoeuvreSpec;
 use ridelab::metrics::{Metrics, SeriesResult, SeriesRun, StepResponse, Verdict};
+use ridelab::recording::{Overlay, Recording, run_blueprint};
 use ridelab::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
 
@@ -51,8 +52,9 @@ pub fn run(a: Args) -> Result<()> {
     ridelab::output::write_figures(&out, &course, &telemetry, &metrics)?;
     if !a.no_recording {
         let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
-        let rec = ridelab::recording::Recording::create(&out.join("recording.rrd"), "ridelab run")?;
         let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+        let tab = Overlay { name: name.clone(), prefixes: vec![name.clone()] };
+        let rec = Recording::create_with_blueprint(&out.join("recording.rrd"), "ridelab run", run_blueprint(&[tab]))?;
         rec.log_run(&name, &vehicle, &road, (&course, &telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
         rec.finish()?;
     }
@@ -138,11 +140,10 @@ fn run_series(
 ) -> Result<()> {
     let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
     let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
-    let rec = if a.no_recording {
-        None
-    } else {
-        Some(ridelab::recording::Recording::create(&out.join("recording.rrd"), "ridelab run")?)
-    };
+    let rec = if a.no_recording { None } else { Some(Recording::create(&out.join("recording.rrd"), "ridelab run")?) };
+    // The blueprint's tabs: every amplitude overlaid, then one per amplitude; sent once the series
+    // is over, as it may stop at a rollover.
+    let mut tabs = vec![Overlay { name: "all amplitudes".into(), prefixes: Vec::new() }];
     let inputs = serde_json::json!({
         "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
     });
@@ -158,6 +159,8 @@ fn run_series(
         if let Some(rec) = &rec {
             let prefix = format!("{name}/{}", amp.dir_name());
             rec.log_run(&prefix, vehicle, &road, (&course, &telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
+            tabs[0].prefixes.push(prefix.clone());
+            tabs.push(Overlay { name: amp.label(), prefixes: vec![prefix] });
         }
         let mut one = inputs.clone();
         one["amplitude"] = serde_json::json!(amp);
@@ -167,6 +170,7 @@ fn run_series(
         Ok(())
     })?;
     if let Some(rec) = rec {
+        rec.send_blueprint(&run_blueprint(&tabs))?;
         rec.finish()?;
     }
     let series = SeriesResult::new(&outcome, runs);
