@@ -5,7 +5,7 @@ use ridelab::Result;
 use ridelab::curves::CurvesFile;
 use ridelab::manoeuvre::{Course, ManoeuvreSpec, Telemetry};
 use ridelab::metrics::{Metrics, SeriesResult, SeriesRun, SpeedRun, SpeedSearchResult, StepResponse, Verdict};
-use ridelab::recording::Recording;
+use ridelab::recording::{Overlay, Recording, run_blueprint};
 use ridelab::road::RoadSurface;
 use ridelab::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
@@ -57,8 +57,9 @@ pub fn run(a: Args) -> Result<()> {
     ridelab::output::write_figures(&out, &course, &telemetry, &metrics)?;
     if !a.no_recording {
         let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
-        let rec = ridelab::recording::Recording::create(&out.join("recording.rrd"), "ridelab run")?;
         let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+        let tab = Overlay { name: name.clone(), prefixes: vec![name.clone()] };
+        let rec = Recording::create_with_blueprint(&out.join("recording.rrd"), "ridelab run", run_blueprint(&[tab]))?;
         rec.log_run(&name, &vehicle, &road, (&course, &telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
         rec.finish()?;
     }
@@ -146,6 +147,9 @@ fn run_series(
     let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
     let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
     let rec = if a.no_recording { None } else { Some(Recording::create(&out.join("recording.rrd"), "ridelab run")?) };
+    // The blueprint's tabs: every amplitude overlaid, then one per amplitude; sent once the series
+    // is over, as it may stop at a rollover.
+    let mut tabs = vec![Overlay { name: "all amplitudes".into(), prefixes: Vec::new() }];
     let inputs = serde_json::json!({
         "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
     });
@@ -155,10 +159,16 @@ fn run_series(
         one["amplitude"] = serde_json::json!(amp);
         let sub = Sub { dir: &amp.dir_name(), name: &name, road: &road, rec: rec.as_ref(), inputs: one };
         let (metrics, verdicts) = write_run(a, spec, vehicle, out, sub, &course, &telemetry)?;
+        if rec.is_some() {
+            let prefix = sub_prefix(&name, &amp.dir_name());
+            tabs[0].prefixes.push(prefix.clone());
+            tabs.push(Overlay { name: amp.label(), prefixes: vec![prefix] });
+        }
         runs.push(SeriesRun::new(amp, &metrics, verdicts));
         Ok(())
     })?;
     if let Some(rec) = rec {
+        rec.send_blueprint(&run_blueprint(&tabs))?;
         rec.finish()?;
     }
     let series = SeriesResult::new(&outcome, runs);
@@ -190,6 +200,11 @@ struct Sub<'a> {
     inputs: serde_json::Value,
 }
 
+/// The recording prefix of one run of a series or search: `<manoeuvre>/<sub-directory>`.
+fn sub_prefix(name: &str, dir: &str) -> String {
+    format!("{name}/{dir}")
+}
+
 /// One run of a series or search: its metrics and verdicts, and its outputs (summary.json,
 /// telemetry.csv, figures) in `out/<sub.dir>/`, its recording under `<name>/<sub.dir>/`.
 fn write_run(
@@ -209,7 +224,7 @@ fn write_run(
     ridelab::output::write_telemetry(&dir.join("telemetry.csv"), telemetry, every)?;
     ridelab::output::write_figures(&dir, course, telemetry, &metrics)?;
     if let Some(rec) = sub.rec {
-        let prefix = format!("{}/{}", sub.name, sub.dir);
+        let prefix = sub_prefix(sub.name, sub.dir);
         rec.log_run(&prefix, vehicle, sub.road, (course, telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
     }
     let wall = started.elapsed().as_secs_f64();
@@ -234,18 +249,27 @@ fn run_search(
     let inputs = serde_json::json!({
         "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
     });
+    // The blueprint's tabs: every speed overlaid, then one per speed; sent once the search is
+    // over, as it stops at the first failure.
+    let mut tabs = vec![Overlay { name: "all speeds".into(), prefixes: Vec::new() }];
     let mut runs = Vec::new();
     let outcome = ridelab::manoeuvre::run_speed_search(spec, &a.manoeuvre, vehicle, |speed, course, telemetry| {
         let mut one = inputs.clone();
         one["entry_speed"] = serde_json::json!(speed);
         let sub = Sub { dir: &speed.dir_name(), name: &name, road: &road, rec: rec.as_ref(), inputs: one };
         let (metrics, verdicts) = write_run(a, spec, vehicle, out, sub, &course, &telemetry)?;
+        if rec.is_some() {
+            let prefix = sub_prefix(&name, &speed.dir_name());
+            tabs[0].prefixes.push(prefix.clone());
+            tabs.push(Overlay { name: speed.label(), prefixes: vec![prefix] });
+        }
         let run = SpeedRun::new(speed, &metrics, verdicts);
         let pass = run.pass;
         runs.push(run);
         Ok(pass)
     })?;
     if let Some(rec) = rec {
+        rec.send_blueprint(&run_blueprint(&tabs))?;
         rec.finish()?;
     }
     let search = SpeedSearchResult::new(&outcome, runs, spec.criteria.min_passing_entry_kmh);
