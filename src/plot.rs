@@ -95,17 +95,22 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, axes: A
     crate::io::write_text(path, &svg)
 }
 
-/// Colour ramp (dark blue -> yellow) for `t` in [0, 1].
-fn ramp(t: f64) -> RGBColor {
-    let t = t.clamp(0.0, 1.0);
+/// Colour ramp (dark blue -> yellow, viridis-like) for `t` in [0, 1] as RGB bytes; a non-finite
+/// `t` gives the low end. Shared by the SVG heat maps and the recordings.
+pub fn ramp_rgb(t: f64) -> [u8; 3] {
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
     let stops =
-        [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
+        [[68.0, 1.0, 84.0], [59.0, 82.0, 139.0], [33.0, 145.0, 140.0], [94.0, 201.0, 98.0], [253.0, 231.0, 37.0]];
     let s = t * (stops.len() - 1) as f64;
     let i = (s.floor() as usize).min(stops.len() - 2);
     let f = s - i as f64;
-    let (a, b) = (stops[i], stops[i + 1]);
-    let mix = |p: f64, q: f64| (p + (q - p) * f).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    let mix = |k: usize| (stops[i][k] + (stops[i + 1][k] - stops[i][k]) * f).round() as u8;
+    [mix(0), mix(1), mix(2)]
+}
+
+fn ramp(t: f64) -> RGBColor {
+    let [r, g, b] = ramp_rgb(t);
+    RGBColor(r, g, b)
 }
 
 /// Writes a heat map of `values[row * nx + col]` over `x` (columns) and `y` (rows), marking the

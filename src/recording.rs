@@ -426,16 +426,9 @@ fn colour([r, g, b]: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(r, g, b)
 }
 
-/// The colour ramp of `grid.svg` (dark blue to yellow) for `t` in [0, 1].
+/// The colour ramp of `grid.svg` for `t` in [0, 1].
 fn ramp(t: f64) -> rerun::Color {
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
-    let stops =
-        [[68.0, 1.0, 84.0], [59.0, 82.0, 139.0], [33.0, 145.0, 140.0], [94.0, 201.0, 98.0], [253.0, 231.0, 37.0]];
-    let s = t * (stops.len() - 1) as f64;
-    let i = (s.floor() as usize).min(stops.len() - 2);
-    let f = s - i as f64;
-    let mix = |k: usize| (stops[i][k] + (stops[i + 1][k] - stops[i][k]) * f).round() as u8;
-    rerun::Color::from_rgb(mix(0), mix(1), mix(2))
+    colour(crate::plot::ramp_rgb(t))
 }
 
 fn plane(e: &Evaluation) -> [f32; 2] {
