@@ -157,13 +157,17 @@ fn run_series(
     let outcome = ridelab::manoeuvre::run_series(spec, &a.manoeuvre, vehicle, |amp, course, telemetry| {
         let mut one = inputs.clone();
         one["amplitude"] = serde_json::json!(amp);
-        let sub = Sub { dir: &amp.dir_name(), name: &name, road: &road, rec: rec.as_ref(), inputs: one };
+        let dir = amp.dir_name();
+        let sub = Sub {
+            dir: &dir,
+            label: amp.label(),
+            name: &name,
+            road: &road,
+            rec: rec.as_ref(),
+            tabs: &mut tabs,
+            inputs: one,
+        };
         let (metrics, verdicts) = write_run(a, spec, vehicle, out, sub, &course, &telemetry)?;
-        if rec.is_some() {
-            let prefix = sub_prefix(&name, &amp.dir_name());
-            tabs[0].prefixes.push(prefix.clone());
-            tabs.push(Overlay { name: amp.label(), prefixes: vec![prefix] });
-        }
         runs.push(SeriesRun::new(amp, &metrics, verdicts));
         Ok(())
     })?;
@@ -194,15 +198,14 @@ fn run_series(
 /// recording, and the inputs for its `summary.json`.
 struct Sub<'a> {
     dir: &'a str,
+    /// The run's label (amplitude or speed), its blueprint tab's name.
+    label: String,
     name: &'a str,
     road: &'a RoadSurface,
     rec: Option<&'a Recording>,
+    /// The blueprint's tabs: the first overlays every run, then one tab per run.
+    tabs: &'a mut Vec<Overlay>,
     inputs: serde_json::Value,
-}
-
-/// The recording prefix of one run of a series or search: `<manoeuvre>/<sub-directory>`.
-fn sub_prefix(name: &str, dir: &str) -> String {
-    format!("{name}/{dir}")
 }
 
 /// One run of a series or search: its metrics and verdicts, and its outputs (summary.json,
@@ -224,8 +227,10 @@ fn write_run(
     ridelab::output::write_telemetry(&dir.join("telemetry.csv"), telemetry, every)?;
     ridelab::output::write_figures(&dir, course, telemetry, &metrics)?;
     if let Some(rec) = sub.rec {
-        let prefix = sub_prefix(sub.name, sub.dir);
+        let prefix = format!("{}/{}", sub.name, sub.dir);
         rec.log_run(&prefix, vehicle, sub.road, (course, telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
+        sub.tabs[0].prefixes.push(prefix.clone());
+        sub.tabs.push(Overlay { name: sub.label, prefixes: vec![prefix] });
     }
     let wall = started.elapsed().as_secs_f64();
     ridelab::output::write_summary(&dir.join("summary.json"), sub.inputs, &metrics, &verdicts, wall)?;
@@ -256,13 +261,17 @@ fn run_search(
     let outcome = ridelab::manoeuvre::run_speed_search(spec, &a.manoeuvre, vehicle, |speed, course, telemetry| {
         let mut one = inputs.clone();
         one["entry_speed"] = serde_json::json!(speed);
-        let sub = Sub { dir: &speed.dir_name(), name: &name, road: &road, rec: rec.as_ref(), inputs: one };
+        let dir = speed.dir_name();
+        let sub = Sub {
+            dir: &dir,
+            label: speed.label(),
+            name: &name,
+            road: &road,
+            rec: rec.as_ref(),
+            tabs: &mut tabs,
+            inputs: one,
+        };
         let (metrics, verdicts) = write_run(a, spec, vehicle, out, sub, &course, &telemetry)?;
-        if rec.is_some() {
-            let prefix = sub_prefix(&name, &speed.dir_name());
-            tabs[0].prefixes.push(prefix.clone());
-            tabs.push(Overlay { name: speed.label(), prefixes: vec![prefix] });
-        }
         let run = SpeedRun::new(speed, &metrics, verdicts);
         let pass = run.pass;
         runs.push(run);
