@@ -380,24 +380,36 @@ fn run_recording_has_a_default_blueprint_of_its_entities() {
 
 #[test]
 fn series_recording_has_a_blueprint_of_the_amplitudes_run() {
-    let d = scratch("series-blueprint");
-    ridelab(&["run", "manoeuvres/sine-with-dwell.toml", "--out", d.to_str().unwrap()]);
-    let runs: Vec<String> = std::fs::read_dir(&d)
+    check_many_runs_blueprint("sine-with-dwell");
+}
+
+#[test]
+fn speed_search_recording_has_a_blueprint_of_the_speeds_run() {
+    check_many_runs_blueprint("iso3888-2");
+}
+
+/// A series or speed search (`manoeuvres/<stem>.toml`) recording: a tab overlaying every run,
+/// then one per run made, every view resolving to logged entities.
+fn check_many_runs_blueprint(stem: &str) {
+    let d = scratch(&format!("{stem}-blueprint"));
+    ridelab(&["run", &format!("manoeuvres/{stem}.toml"), "--out", d.to_str().unwrap()]);
+    let mut runs: Vec<String> = std::fs::read_dir(&d)
         .unwrap()
         .filter_map(|e| e.ok())
         .filter(|e| e.path().is_dir())
         .map(|e| e.file_name().to_string_lossy().to_string())
         .collect();
-    assert!(!runs.is_empty());
+    runs.sort();
+    assert!(runs.len() >= 2, "{runs:?}");
     let rec = decode_all(&d.join("recording.rrd"));
-    // Sent once the series is over, so activated as well.
+    // Sent once the runs are over, so activated as well.
     assert_eq!(rec.activations.len(), 1);
     assert!(rec.activations[0].0 && rec.activations[0].1);
     let views = check_blueprint(&rec.data, &rec.blueprint);
-    // A tab overlaying every amplitude run, then one per amplitude.
+    // A tab overlaying every run, then one per run.
     assert_eq!(views.len(), VIEWS_PER_TAB * (runs.len() + 1));
     for run in &runs {
-        let prefix = format!("sine-with-dwell/{run}");
+        let prefix = format!("{stem}/{run}");
         assert_eq!(views.iter().filter(|v| shows(v, &prefix)).count(), 2 * VIEWS_PER_TAB, "{prefix}");
     }
 }
