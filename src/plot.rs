@@ -67,12 +67,14 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, axes: A
                 chart.configure_mesh().x_desc(x_label).y_desc(y_label).draw().map_err(|e| plot_error(path, e))?;
                 for (k, s) in series.iter().enumerate() {
                     let colour = PALETTE[k % PALETTE.len()];
-                    let pts =
+                    let pts: Vec<(f64, f64)> =
                         s.x.iter()
                             .zip(s.y)
-                            .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log || (**x > 0.0 && **y > 0.0)));
+                            .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log || (**x > 0.0 && **y > 0.0)))
+                            .map(|(x, y)| (*x, *y))
+                            .collect();
                     chart
-                        .draw_series(LineSeries::new(pts.map(|(x, y)| (*x, *y)), colour.stroke_width(2)))
+                        .draw_series(LineSeries::new(envelope(&pts, PLOT_BUCKETS), colour.stroke_width(2)))
                         .map_err(|e| plot_error(path, e))?
                         .label(s.label)
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
@@ -93,6 +95,29 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, axes: A
         root.present().map_err(|e| plot_error(path, e))?;
     }
     crate::io::write_text(path, &svg)
+}
+
+/// Buckets a plotted line is reduced to: a few per pixel column of the 900 px figure.
+const PLOT_BUCKETS: usize = 2000;
+
+/// The points of a polyline to draw: all of them when there are at most `2 buckets`; otherwise,
+/// for each of `buckets` runs of consecutive points, its lowest and highest point (in their
+/// order), so a long record draws small without losing a peak.
+fn envelope(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64)> {
+    if points.len() <= 2 * buckets {
+        return points.to_vec();
+    }
+    let per = points.len().div_ceil(buckets);
+    let mut out = Vec::with_capacity(2 * buckets + 1);
+    for run in points.chunks(per) {
+        let lo = (0..run.len()).min_by(|&a, &b| run[a].1.total_cmp(&run[b].1)).unwrap_or(0);
+        let hi = (0..run.len()).max_by(|&a, &b| run[a].1.total_cmp(&run[b].1)).unwrap_or(0);
+        out.push(run[lo.min(hi)]);
+        if lo != hi {
+            out.push(run[lo.max(hi)]);
+        }
+    }
+    out
 }
 
 /// Colour ramp (dark blue -> yellow, viridis-like) for `t` in [0, 1] as RGB bytes; a non-finite
@@ -187,4 +212,26 @@ pub fn heat_map(
         root.present().map_err(|e| plot_error(path, e))?;
     }
     crate::io::write_text(path, &svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::envelope;
+
+    #[test]
+    fn envelope_keeps_short_lines_and_the_peaks_of_long_ones() {
+        let short: Vec<(f64, f64)> = (0..100).map(|i| (i as f64, (i as f64).sin())).collect();
+        assert_eq!(envelope(&short, 2000), short);
+        // 100 000 samples of a sine with one spike: at most 2 points a bucket, the spike and
+        // both extremes of the sine kept, abscissae still in order.
+        let mut long: Vec<(f64, f64)> = (0..100_000).map(|i| (i as f64 * 1e-3, (i as f64 * 1e-3).sin())).collect();
+        long[54_321].1 = 7.0;
+        let e = envelope(&long, 2000);
+        assert!(e.len() <= 4000, "{}", e.len());
+        assert!(e.windows(2).all(|w| w[0].0 < w[1].0));
+        let max = e.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+        let min = e.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        assert_eq!(max, 7.0);
+        assert!((min + 1.0).abs() < 1e-6);
+    }
 }
