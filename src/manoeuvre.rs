@@ -1003,14 +1003,38 @@ fn amplitude_of(r: &SteeringRobot) -> Option<f64> {
     }
 }
 
-/// delta_0.3g (deg) of `vehicle`: runs the SIS manoeuvre `sis` (relative to `file`).
+/// delta_0.3g (deg) of `vehicle`: runs the SIS manoeuvre `sis` (relative to `file`) in both
+/// directions and averages the magnitudes (FMVSS 126 S7.6).
 pub fn delta_0_3g_deg(sis: &FsPath, file: &FsPath, vehicle: &Vehicle) -> Result<f64> {
     let sis_path = file.parent().map_or_else(|| sis.to_path_buf(), |d| d.join(sis));
     let sis_spec = ManoeuvreSpec::load(&sis_path)?;
-    let (c, t) = run(&sis_spec, &sis_path, vehicle)?;
-    let m = crate::metrics::compute(vehicle, &c, &t);
-    m.handwheel_at_0_3g_deg
-        .ok_or_else(|| Error::numerical(sis_path.display(), "the SIS run never reached 0.3 g: no delta_0.3g"))
+    let (first, mirrored) = sis_handwheel_at_0_3g_deg(&sis_spec, &sis_path, vehicle)?;
+    Ok(match mirrored {
+        Some(m) => 0.5 * (first.abs() + m.abs()),
+        None => first.abs(),
+    })
+}
+
+/// The handwheel angle (deg, signed) at 0.3 g of the SIS `spec` as written and, when its steering
+/// is a ramp, of its mirror image (the other direction): FMVSS 126 S7.6 averages
+/// delta_0.3g over runs in both directions, which matters for a vehicle that is not symmetric.
+pub fn sis_handwheel_at_0_3g_deg(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(f64, Option<f64>)> {
+    let at_0_3g = |spec: &ManoeuvreSpec| -> Result<f64> {
+        let (c, t) = run(spec, file, vehicle)?;
+        crate::metrics::compute(vehicle, &c, &t)
+            .handwheel_at_0_3g_deg
+            .ok_or_else(|| Error::numerical(file.display(), "the SIS run never reached 0.3 g: no delta_0.3g"))
+    };
+    let first = at_0_3g(spec)?;
+    let mirrored = match spec.steering {
+        Some(SteeringSpec::Ramp { start_s, rate_deg_s }) => {
+            let mut other = spec.clone();
+            other.steering = Some(SteeringSpec::Ramp { start_s, rate_deg_s: -rate_deg_s });
+            Some(at_0_3g(&other)?)
+        }
+        _ => None,
+    };
+    Ok((first, mirrored))
 }
 
 /// The handwheel amplitude (rad) of `a`, running the SIS when it is given as a multiple of

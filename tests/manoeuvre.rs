@@ -1046,3 +1046,19 @@ fn bad_speed_searches_name_the_file_and_key() {
     let err = run(&spec, file, &van()).unwrap_err().to_string();
     assert!(err.contains("iso3888-2.toml") && err.contains("speed.search"), "{err}");
 }
+
+#[test]
+fn sis_runs_both_directions_and_the_symmetric_van_gives_the_same_delta_0_3g() {
+    // FMVSS 126 S7.6 averages delta_0.3g over counter-clockwise and clockwise SIS runs. The van
+    // is left-right symmetric (mirrored tyres, equal corners), so the two must agree in size and
+    // differ in sign.
+    let v = van();
+    let file = Path::new("manoeuvres/sis.toml");
+    let spec = ManoeuvreSpec::load(file).unwrap();
+    let (left, right) = ridelab::manoeuvre::sis_handwheel_at_0_3g_deg(&spec, file, &v).unwrap();
+    let right = right.expect("a ramp SIS is mirrored");
+    assert!(left > 0.0 && right < 0.0, "left {left}, right {right}");
+    assert!((left + right).abs() < 1e-3 * left, "left {left} vs right {right} deg");
+    let mean = ridelab::manoeuvre::delta_0_3g_deg(Path::new("sis.toml"), file, &v).unwrap();
+    assert!((mean - 0.5 * (left - right)).abs() < 1e-12);
+}
