@@ -27,7 +27,10 @@ fn main() {
         })
         .collect();
     times.sort_by(f64::total_cmp);
-    println!("verify, six runs (plus two SIS runs for delta_0.3g): median {:.3} s of 3", times[1]);
+    println!(
+        "verify, six runs (plus four SIS runs for delta_0.3g: two fishhooks, each direction): median {:.3} s of 3",
+        times[1]
+    );
     let c = ridelab::verify::compare(&v, &curves, &files).expect("runs");
     let dir = std::env::temp_dir().join("ridelab-bench-verify");
     let mut rec: Vec<f64> = (0..3)
