@@ -5,6 +5,7 @@
 //! A plain harness: each figure is the median of repeated timings.
 
 use ridelab::characteristic::Scales;
+use ridelab::comfort::{FrequencyWeighter, Weighting};
 use ridelab::lumped::Integrator;
 use ridelab::optimise::{Model, Objective, Problem, grid, optimise};
 use ridelab::vehicle::Vehicle;
@@ -96,4 +97,21 @@ fn main() {
         );
     }
     println!("half car / quarter car evaluation time: {:.2}", eval_ms[1] / eval_ms[0]);
+    // The ISO 2631-1 Wk weighting of one objective's record (9 000 samples at 1 kHz).
+    let n = 9_000;
+    let mut weighter = FrequencyWeighter::new(Weighting::Wk, n, 1000.0);
+    let x: Vec<f64> = (0..n).map(|i| (0.37 * i as f64).sin() + 0.5 * (2.1 * i as f64).cos()).collect();
+    let mut y = vec![0.0; n];
+    let t_apply = median_s(|| weighter.apply(black_box(&x), &mut y), 200);
+    let t_rms = median_s(
+        || {
+            black_box(weighter.weighted_rms(black_box(&x)));
+        },
+        200,
+    );
+    println!(
+        "Wk weighting of 9000 samples: {:.1} us weighted record (FFT, inverse FFT), {:.1} us weighted RMS (Parseval)",
+        t_apply * 1e6,
+        t_rms * 1e6
+    );
 }

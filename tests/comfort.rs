@@ -501,31 +501,6 @@ fn weighting_names_parse_and_serde() {
     assert!(err.contains("wk") && err.contains("wd") && err.contains("wf"), "{err}");
 }
 
-/// Timing of one `apply` on 10 000 samples (run with `cargo test --release -- --ignored`).
-#[test]
-#[ignore]
-fn frequency_weighter_timing() {
-    let n = 10_000;
-    let mut w = FrequencyWeighter::new(Weighting::Wk, n, 1000.0);
-    let x = lcg_signal(n, 5);
-    let mut out = vec![0.0; n];
-    for _ in 0..100 {
-        w.apply(&x, &mut out);
-    }
-    // Best of 20 batches, to be robust against other load on the machine.
-    let reps = 250;
-    let us = (0..20)
-        .map(|_| {
-            let start = std::time::Instant::now();
-            for _ in 0..reps {
-                w.apply(&x, &mut out);
-            }
-            start.elapsed().as_secs_f64() / reps as f64 * 1e6
-        })
-        .fold(f64::INFINITY, f64::min);
-    eprintln!("FrequencyWeighter::apply, 10 000 samples: {us:.1} us");
-}
-
 #[test]
 fn parseval_weighted_rms_equals_rms_of_the_weighted_record() {
     // Parseval's theorem: the RMS taken from the spectrum equals the RMS of the weighted time
