@@ -84,12 +84,6 @@ pub enum Path {
 }
 
 impl Path {
-    /// The straight path y = 0 from x = 0 to `length_m`, sampled every `dx_m`.
-    pub fn straight(length_m: f64, dx_m: f64) -> Path {
-        let n = (length_m / dx_m).ceil() as usize + 1;
-        Path::Lateral(LateralPath { x0_m: 0.0, dx_m, y_m: vec![0.0; n] })
-    }
-
     /// The point of the path about `l_d` ahead of `from` for a vehicle heading for `course_rad`:
     /// on a lateral path the point at `x + l_d cos(course)`; on a circle the point a chord `l_d`
     /// on from the radial projection of `from`.

@@ -519,6 +519,17 @@ fn lane_cones(sections: &[(f64, f64, f64, f64, u8)]) -> Vec<Cone> {
     cones
 }
 
+/// The half-cosine step from 0 to 1 as `u` goes from 0 to 1 (held outside), `(1 - cos(pi u)) / 2`:
+/// the lane transitions of the reference paths and the tapers of rough sections.
+fn half_cosine(u: f64) -> f64 {
+    0.5 - 0.5 * (std::f64::consts::PI * u.clamp(0.0, 1.0)).cos()
+}
+
+/// The half-cosine step from `a` to `e` at `x`.
+fn blend(x: f64, a: f64, e: f64) -> f64 {
+    half_cosine((x - a) / (e - a))
+}
+
 /// Start of the lane-change and straight courses: CoG at x = 8 m on y = 0.
 const START_M: [f64; 2] = [8.0, 0.0];
 
@@ -770,9 +781,6 @@ impl ManoeuvreSpec {
                     (x0 + 49.0, x0 + 61.0, y5, w5, 5),
                 ];
                 let cones = lane_cones(&sections);
-                let blend = |x: f64, a: f64, e: f64| {
-                    0.5 - 0.5 * (std::f64::consts::PI * ((x - a) / (e - a)).clamp(0.0, 1.0)).cos()
-                };
                 let y = (0..n)
                     .map(|i| {
                         let x = i as f64 * dx;
@@ -818,9 +826,6 @@ impl ManoeuvreSpec {
                 let y = (0..n)
                     .map(|i| {
                         let x = i as f64 * dx;
-                        let blend = |x: f64, a: f64, e: f64| {
-                            0.5 - 0.5 * (std::f64::consts::PI * ((x - a) / (e - a)).clamp(0.0, 1.0)).cos()
-                        };
                         offset * (blend(x, x0 + 10.0, x0 + 50.0) - blend(x, x0 + 65.0, x0 + 100.0))
                     })
                     .collect();
@@ -845,8 +850,7 @@ impl ManoeuvreSpec {
             let z = Profile::synthesize(&spec);
             for i in 0..profile.len() {
                 let x = i as f64 * r.dx_m;
-                let taper = |d: f64| 0.5 - 0.5 * (std::f64::consts::PI * (d / 5.0).clamp(0.0, 1.0)).cos();
-                let w = taper(x - rough.from_m).min(taper(rough.to_m - x));
+                let w = half_cosine((x - rough.from_m) / 5.0).min(half_cosine((rough.to_m - x) / 5.0));
                 profile.z_left_m[i] = w * z.z_left_m[i];
                 profile.z_right_m[i] = w * z.z_right_m[i];
             }
@@ -903,8 +907,7 @@ pub fn run(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(Co
     let target_kmh =
         spec.speed.target_kmh.ok_or_else(|| Error::input(file, "speed.target_kmh", "missing (needed for one run)"))?;
     let course = spec.course(file, vehicle.spec.geometry.width_m)?;
-    let track = 0.5 * (vehicle.front.track_m + vehicle.rear.track_m);
-    let road = spec.road_surface(track);
+    let road = spec.road_surface(vehicle.mean_track_m());
     let v_target = target_kmh / 3.6;
     let [x_start, y_start] = course.start_m;
     let start = StartPose { x_m: x_start, y_m: y_start, yaw_rad: 0.0, speed_m_s: v_target };
@@ -1020,9 +1023,8 @@ pub fn delta_0_3g_deg(sis: &FsPath, file: &FsPath, vehicle: &Vehicle) -> Result<
 /// delta_0.3g over runs in both directions, which matters for a vehicle that is not symmetric.
 pub fn sis_handwheel_at_0_3g_deg(spec: &ManoeuvreSpec, file: &FsPath, vehicle: &Vehicle) -> Result<(f64, Option<f64>)> {
     let at_0_3g = |spec: &ManoeuvreSpec| -> Result<f64> {
-        let (c, t) = run(spec, file, vehicle)?;
-        crate::metrics::compute(vehicle, &c, &t)
-            .handwheel_at_0_3g_deg
+        let (_, t) = run(spec, file, vehicle)?;
+        crate::metrics::handwheel_at_0_3g(&t)
             .ok_or_else(|| Error::numerical(file.display(), "the SIS run never reached 0.3 g: no delta_0.3g"))
     };
     let first = at_0_3g(spec)?;

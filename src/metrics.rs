@@ -271,7 +271,7 @@ fn fmvss126(t: &Telemetry) -> Option<Fmvss126> {
 }
 
 /// First handwheel angle (deg) at which the 0.5 s moving average of |a_y| reaches 0.3 g.
-fn handwheel_at_0_3g(t: &Telemetry) -> Option<f64> {
+pub fn handwheel_at_0_3g(t: &Telemetry) -> Option<f64> {
     let w = (0.5 / t.dt_s) as usize;
     let mut sum = 0.0;
     for (i, s) in t.states.iter().enumerate() {

@@ -354,6 +354,11 @@ impl Vehicle {
         self.spec.geometry.cg_to_front_axle_m + self.spec.geometry.cg_to_rear_axle_m
     }
 
+    /// Mean of the front and rear tracks (m): the wheel paths of a manoeuvre's road.
+    pub fn mean_track_m(&self) -> f64 {
+        0.5 * (self.front.track_m + self.rear.track_m)
+    }
+
     /// The vehicle with the given axle's spring and damper scaled (eq 15).
     pub fn with_scales(&self, position: AxlePosition, scales: Scales) -> Vehicle {
         let mut v = self.clone();

@@ -81,7 +81,7 @@ pub fn write_recording(dir: &Path, vehicle: &Vehicle, curves: &CurvesFile, compa
     let optimised = curves.apply(vehicle);
     for (c, tab) in comparisons.iter().zip(&tabs) {
         let spec = ManoeuvreSpec::load(&c.file)?;
-        let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
+        let road = spec.road_surface(vehicle.mean_track_m());
         let (c0, t0, m0) = &c.default;
         rec.log_run(&tab.prefixes[0], vehicle, &road, (c0, t0, m0), SCENE_EVERY)?;
         let (c1, t1, m1) = &c.optimised;
