@@ -123,6 +123,38 @@ pub fn write_figures(dir: &Path, course: &Course, t: &Telemetry, m: &Metrics) ->
     Ok(())
 }
 
+/// Writes a `summary.json`: what every summary holds (the inputs, versions, wall time, the
+/// verdict `pass` and the `verdicts`) and the object `fields` beside it.
+fn write_summary_json(
+    path: &Path,
+    inputs: serde_json::Value,
+    wall_s: f64,
+    pass: bool,
+    verdicts: serde_json::Value,
+    fields: serde_json::Value,
+) -> Result<()> {
+    let mut doc = serde_json::json!({
+        "inputs": inputs,
+        "versions": { "ridelab": env!("CARGO_PKG_VERSION") },
+        "wall_time_s": wall_s,
+        "pass": pass,
+        "verdicts": verdicts,
+    });
+    if let (Some(doc), serde_json::Value::Object(fields)) = (doc.as_object_mut(), fields) {
+        doc.extend(fields);
+    }
+    write_text(path, &serde_json::to_string_pretty(&doc).expect("JSON"))
+}
+
+/// The runs of a series or search as JSON, each with its sub-directory `dir`.
+fn runs_with_dirs<R: serde::Serialize>(runs: &[R], dir: impl Fn(&R) -> String) -> serde_json::Value {
+    let mut values = serde_json::to_value(runs).expect("runs serialise");
+    for (value, run) in values.as_array_mut().into_iter().flatten().zip(runs) {
+        value["dir"] = serde_json::json!(dir(run));
+    }
+    values
+}
+
 /// Writes `summary.json`.
 pub fn write_summary(
     path: &Path,
@@ -133,17 +165,17 @@ pub fn write_summary(
 ) -> Result<()> {
     let pass = verdicts.iter().all(|v| v.pass);
     let mut metrics = serde_json::to_value(m).expect("metrics serialise");
-    // PSD arrays stay in the summary for tools; they are long but complete.
+    // The metrics in full, PSD arrays included (long, but complete for tools); the seat point's
+    // frame is named beside them.
     metrics["seat_point_m"] = serde_json::json!("chassis frame, see README");
-    let doc = serde_json::json!({
-        "inputs": inputs,
-        "versions": { "ridelab": env!("CARGO_PKG_VERSION") },
-        "wall_time_s": wall_s,
-        "pass": pass,
-        "verdicts": verdicts,
-        "metrics": metrics,
-    });
-    write_text(path, &serde_json::to_string_pretty(&doc).expect("JSON"))
+    write_summary_json(
+        path,
+        inputs,
+        wall_s,
+        pass,
+        serde_json::json!(verdicts),
+        serde_json::json!({ "metrics": metrics }),
+    )
 }
 
 /// Writes the `summary.json` of an amplitude series: the verdict over the whole series, every
@@ -151,22 +183,13 @@ pub fn write_summary(
 /// it did) and `series`, one entry per run with its sub-directory (`dir`), where that run's own
 /// `summary.json`, telemetry and figures are.
 pub fn write_series_summary(path: &Path, inputs: serde_json::Value, s: &SeriesResult, wall_s: f64) -> Result<()> {
-    let mut runs = serde_json::to_value(&s.runs).expect("series serialises");
-    for (value, run) in runs.as_array_mut().into_iter().flatten().zip(&s.runs) {
-        value["dir"] = serde_json::json!(run.amplitude.dir_name());
-    }
-    let doc = serde_json::json!({
-        "inputs": inputs,
-        "versions": { "ridelab": env!("CARGO_PKG_VERSION") },
-        "wall_time_s": wall_s,
-        "pass": s.pass,
-        "verdicts": s.verdicts(),
+    let fields = serde_json::json!({
         "delta_0_3g_deg": s.delta_0_3g_deg,
         "planned": s.planned,
         "stopped_early": s.stopped_early,
-        "series": runs,
+        "series": runs_with_dirs(&s.runs, |r| r.amplitude.dir_name()),
     });
-    write_text(path, &serde_json::to_string_pretty(&doc).expect("JSON"))
+    write_summary_json(path, inputs, wall_s, s.pass, serde_json::json!(s.verdicts()), fields)
 }
 
 /// Writes the `summary.json` of an entry-speed search: the file's verdict (`pass`, and
@@ -175,23 +198,14 @@ pub fn write_series_summary(path: &Path, inputs: serde_json::Value, s: &SeriesRe
 /// why the search stopped early (if it did) and `speed_search`, one entry per run with its
 /// sub-directory (`dir`), where that run's own `summary.json`, telemetry and figures are.
 pub fn write_search_summary(path: &Path, inputs: serde_json::Value, s: &SpeedSearchResult, wall_s: f64) -> Result<()> {
-    let mut runs = serde_json::to_value(&s.runs).expect("search serialises");
-    for (value, run) in runs.as_array_mut().into_iter().flatten().zip(&s.runs) {
-        value["dir"] = serde_json::json!(run.speed.dir_name());
-    }
-    let doc = serde_json::json!({
-        "inputs": inputs,
-        "versions": { "ridelab": env!("CARGO_PKG_VERSION") },
-        "wall_time_s": wall_s,
-        "pass": s.pass,
-        "verdicts": [&s.verdict],
+    let fields = serde_json::json!({
         "max_passing_entry_kmh": s.max_passing_entry_kmh,
         "first_failure_kmh": s.first_failure_kmh,
         "passing_above_failure_kmh": s.passing_above_failure_kmh,
         "required_entry_kmh": s.required_entry_kmh,
         "planned": s.planned,
         "stopped_early": s.stopped_early,
-        "speed_search": runs,
+        "speed_search": runs_with_dirs(&s.runs, |r| r.speed.dir_name()),
     });
-    write_text(path, &serde_json::to_string_pretty(&doc).expect("JSON"))
+    write_summary_json(path, inputs, wall_s, s.pass, serde_json::json!([&s.verdict]), fields)
 }

@@ -50,29 +50,17 @@ pub fn run(a: Args) -> Result<()> {
         return run_search(&a, &spec, &vehicle, &out, started);
     }
     let (course, telemetry) = ridelab::manoeuvre::run(&spec, &a.manoeuvre, &vehicle)?;
-    let metrics = ridelab::metrics::compute(&vehicle, &course, &telemetry);
-    let verdicts = ridelab::metrics::verdicts(&spec.criteria, &metrics);
-    let every = (1.0 / (a.telemetry_rate_hz * telemetry.dt_s)).round().max(1.0) as usize;
-    ridelab::output::write_telemetry(&out.join("telemetry.csv"), &telemetry, every)?;
-    ridelab::output::write_figures(&out, &course, &telemetry, &metrics)?;
+    let (metrics, verdicts) = write_outputs(&a, &spec, &vehicle, &out, &course, &telemetry)?;
     if !a.no_recording {
-        let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
-        let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+        let road = road_of(&spec, &vehicle);
+        let name = manoeuvre_name(&a);
         let tab = Overlay { name: name.clone(), prefixes: vec![name.clone()] };
         let rec = Recording::create_with_blueprint(&out.join("recording.rrd"), "ridelab run", run_blueprint(&[tab]))?;
         rec.log_run(&name, &vehicle, &road, (&course, &telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
         rec.finish()?;
     }
-    let inputs = serde_json::json!({
-        "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
-    });
-    ridelab::output::write_summary(
-        &out.join("summary.json"),
-        inputs,
-        &metrics,
-        &verdicts,
-        started.elapsed().as_secs_f64(),
-    )?;
+    let wall = started.elapsed().as_secs_f64();
+    ridelab::output::write_summary(&out.join("summary.json"), inputs_of(&a, &spec), &metrics, &verdicts, wall)?;
     println!("{} ({}): {} after {:.2} s", spec.name, a.manoeuvre.display(), metrics.ending, metrics.duration_s);
     print_headline(&metrics);
     if let Some(s) = &metrics.step_response {
@@ -144,37 +132,16 @@ fn run_series(
     out: &Path,
     started: std::time::Instant,
 ) -> Result<()> {
-    let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
-    let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
-    let rec = if a.no_recording { None } else { Some(Recording::create(&out.join("recording.rrd"), "ridelab run")?) };
-    // The blueprint's tabs: every amplitude overlaid, then one per amplitude; sent once the series
-    // is over, as it may stop at a rollover.
-    let mut tabs = vec![Overlay { name: "all amplitudes".into(), prefixes: Vec::new() }];
-    let inputs = serde_json::json!({
-        "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
-    });
+    // A series may stop at a rollover: its blueprint is sent once the runs are known.
+    let mut set = RunSet::new(a, spec, vehicle, out, "all amplitudes")?;
     let mut runs = Vec::new();
     let outcome = ridelab::manoeuvre::run_series(spec, &a.manoeuvre, vehicle, |amp, course, telemetry| {
-        let mut one = inputs.clone();
-        one["amplitude"] = serde_json::json!(amp);
-        let dir = amp.dir_name();
-        let sub = Sub {
-            dir: &dir,
-            label: amp.label(),
-            name: &name,
-            road: &road,
-            rec: rec.as_ref(),
-            tabs: &mut tabs,
-            inputs: one,
-        };
-        let (metrics, verdicts) = write_run(a, spec, vehicle, out, sub, &course, &telemetry)?;
+        let sub = (amp.dir_name(), amp.label(), ("amplitude", serde_json::json!(amp)));
+        let (metrics, verdicts) = set.write(sub, &course, &telemetry)?;
         runs.push(SeriesRun::new(amp, &metrics, verdicts));
         Ok(())
     })?;
-    if let Some(rec) = rec {
-        rec.send_blueprint(&run_blueprint(&tabs))?;
-        rec.finish()?;
-    }
+    let inputs = set.finish()?;
     let series = SeriesResult::new(&outcome, runs);
     let wall = started.elapsed().as_secs_f64();
     ridelab::output::write_series_summary(&out.join("summary.json"), inputs, &series, wall)?;
@@ -194,47 +161,116 @@ fn run_series(
     Ok(())
 }
 
-/// Where one run of a series or search goes: its sub-directory, the manoeuvre's name, road and
-/// recording, and the inputs for its `summary.json`.
-struct Sub<'a> {
-    dir: &'a str,
-    /// The run's label (amplitude or speed), its blueprint tab's name.
-    label: String,
-    name: &'a str,
-    road: &'a RoadSurface,
-    rec: Option<&'a Recording>,
-    /// The blueprint's tabs: the first overlays every run, then one tab per run.
-    tabs: &'a mut Vec<Overlay>,
-    inputs: serde_json::Value,
+/// The manoeuvre's name: its file stem, the root of its recording's entity tree.
+fn manoeuvre_name(a: &Args) -> String {
+    a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into())
 }
 
-/// One run of a series or search: its metrics and verdicts, and its outputs (summary.json,
-/// telemetry.csv, figures) in `out/<sub.dir>/`, its recording under `<name>/<sub.dir>/`.
-fn write_run(
+/// The road of `spec` under `vehicle` (the mean track sets the wheel paths).
+fn road_of(spec: &ManoeuvreSpec, vehicle: &Vehicle) -> RoadSurface {
+    spec.road_surface(vehicle.mean_track_m())
+}
+
+/// The inputs recorded in `summary.json`.
+fn inputs_of(a: &Args, spec: &ManoeuvreSpec) -> serde_json::Value {
+    serde_json::json!({ "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec })
+}
+
+/// The metrics and verdicts of one run, with its telemetry.csv and figures written to `dir`.
+fn write_outputs(
     a: &Args,
     spec: &ManoeuvreSpec,
     vehicle: &Vehicle,
-    out: &Path,
-    sub: Sub,
+    dir: &Path,
     course: &Course,
     telemetry: &Telemetry,
 ) -> Result<(Metrics, Vec<Verdict>)> {
-    let started = std::time::Instant::now();
-    let dir = out.join(sub.dir);
     let metrics = ridelab::metrics::compute(vehicle, course, telemetry);
     let verdicts = ridelab::metrics::verdicts(&spec.criteria, &metrics);
     let every = (1.0 / (a.telemetry_rate_hz * telemetry.dt_s)).round().max(1.0) as usize;
     ridelab::output::write_telemetry(&dir.join("telemetry.csv"), telemetry, every)?;
-    ridelab::output::write_figures(&dir, course, telemetry, &metrics)?;
-    if let Some(rec) = sub.rec {
-        let prefix = format!("{}/{}", sub.name, sub.dir);
-        rec.log_run(&prefix, vehicle, sub.road, (course, telemetry, &metrics), ridelab::verify::SCENE_EVERY)?;
-        sub.tabs[0].prefixes.push(prefix.clone());
-        sub.tabs.push(Overlay { name: sub.label, prefixes: vec![prefix] });
-    }
-    let wall = started.elapsed().as_secs_f64();
-    ridelab::output::write_summary(&dir.join("summary.json"), sub.inputs, &metrics, &verdicts, wall)?;
+    ridelab::output::write_figures(dir, course, telemetry, &metrics)?;
     Ok((metrics, verdicts))
+}
+
+/// The runs of a series or search, written one by one: each run's outputs (summary.json,
+/// telemetry.csv, figures) in `out/<dir>/`, every run in the one recording under
+/// `<manoeuvre>/<dir>/`, whose blueprint gets a tab overlaying all runs and one tab per run.
+struct RunSet<'a> {
+    a: &'a Args,
+    spec: &'a ManoeuvreSpec,
+    vehicle: &'a Vehicle,
+    out: &'a Path,
+    name: String,
+    road: RoadSurface,
+    rec: Option<Recording>,
+    tabs: Vec<Overlay>,
+    inputs: serde_json::Value,
+}
+
+impl<'a> RunSet<'a> {
+    /// An empty set; `overlay_tab` names the blueprint tab that overlays every run.
+    fn new(
+        a: &'a Args,
+        spec: &'a ManoeuvreSpec,
+        vehicle: &'a Vehicle,
+        out: &'a Path,
+        overlay_tab: &str,
+    ) -> Result<Self> {
+        let rec =
+            if a.no_recording { None } else { Some(Recording::create(&out.join("recording.rrd"), "ridelab run")?) };
+        Ok(RunSet {
+            a,
+            spec,
+            vehicle,
+            out,
+            name: manoeuvre_name(a),
+            road: road_of(spec, vehicle),
+            rec,
+            tabs: vec![Overlay { name: overlay_tab.into(), prefixes: Vec::new() }],
+            inputs: inputs_of(a, spec),
+        })
+    }
+
+    /// Writes one run: `(dir, label, (key, value))` are its sub-directory, its blueprint tab and
+    /// what its summary's inputs add (the amplitude or entry speed). Returns its metrics and
+    /// verdicts.
+    fn write(
+        &mut self,
+        (dir, label, (key, value)): (String, String, (&str, serde_json::Value)),
+        course: &Course,
+        telemetry: &Telemetry,
+    ) -> Result<(Metrics, Vec<Verdict>)> {
+        let started = std::time::Instant::now();
+        let path = self.out.join(&dir);
+        let (metrics, verdicts) = write_outputs(self.a, self.spec, self.vehicle, &path, course, telemetry)?;
+        if let Some(rec) = &self.rec {
+            let prefix = format!("{}/{dir}", self.name);
+            rec.log_run(
+                &prefix,
+                self.vehicle,
+                &self.road,
+                (course, telemetry, &metrics),
+                ridelab::verify::SCENE_EVERY,
+            )?;
+            self.tabs[0].prefixes.push(prefix.clone());
+            self.tabs.push(Overlay { name: label, prefixes: vec![prefix] });
+        }
+        let mut inputs = self.inputs.clone();
+        inputs[key] = value;
+        let wall = started.elapsed().as_secs_f64();
+        ridelab::output::write_summary(&path.join("summary.json"), inputs, &metrics, &verdicts, wall)?;
+        Ok((metrics, verdicts))
+    }
+
+    /// Sends the blueprint and closes the recording; returns the inputs for the set's summary.
+    fn finish(self) -> Result<serde_json::Value> {
+        if let Some(rec) = self.rec {
+            rec.send_blueprint(&run_blueprint(&self.tabs))?;
+            rec.finish()?;
+        }
+        Ok(self.inputs)
+    }
 }
 
 /// An ISO 3888 entry-speed search: the speeds in ascending order until the first failure (or
@@ -248,39 +284,18 @@ fn run_search(
     out: &Path,
     started: std::time::Instant,
 ) -> Result<()> {
-    let name = a.manoeuvre.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
-    let road = spec.road_surface(0.5 * (vehicle.front.track_m + vehicle.rear.track_m));
-    let rec = if a.no_recording { None } else { Some(Recording::create(&out.join("recording.rrd"), "ridelab run")?) };
-    let inputs = serde_json::json!({
-        "manoeuvre": a.manoeuvre, "vehicle": a.vehicle, "curves": a.curves, "spec": spec,
-    });
-    // The blueprint's tabs: every speed overlaid, then one per speed; sent once the search is
-    // over, as it stops at the first failure.
-    let mut tabs = vec![Overlay { name: "all speeds".into(), prefixes: Vec::new() }];
+    // A search stops at its first failure: its blueprint is sent once the runs are known.
+    let mut set = RunSet::new(a, spec, vehicle, out, "all speeds")?;
     let mut runs = Vec::new();
     let outcome = ridelab::manoeuvre::run_speed_search(spec, &a.manoeuvre, vehicle, |speed, course, telemetry| {
-        let mut one = inputs.clone();
-        one["entry_speed"] = serde_json::json!(speed);
-        let dir = speed.dir_name();
-        let sub = Sub {
-            dir: &dir,
-            label: speed.label(),
-            name: &name,
-            road: &road,
-            rec: rec.as_ref(),
-            tabs: &mut tabs,
-            inputs: one,
-        };
-        let (metrics, verdicts) = write_run(a, spec, vehicle, out, sub, &course, &telemetry)?;
+        let sub = (speed.dir_name(), speed.label(), ("entry_speed", serde_json::json!(speed)));
+        let (metrics, verdicts) = set.write(sub, &course, &telemetry)?;
         let run = SpeedRun::new(speed, &metrics, verdicts);
         let pass = run.pass;
         runs.push(run);
         Ok(pass)
     })?;
-    if let Some(rec) = rec {
-        rec.send_blueprint(&run_blueprint(&tabs))?;
-        rec.finish()?;
-    }
+    let inputs = set.finish()?;
     let search = SpeedSearchResult::new(&outcome, runs, spec.criteria.min_passing_entry_kmh);
     let wall = started.elapsed().as_secs_f64();
     ridelab::output::write_search_summary(&out.join("summary.json"), inputs, &search, wall)?;
