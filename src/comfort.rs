@@ -321,18 +321,9 @@ impl FrequencyWeighter {
         assert_eq!(input.len(), self.len, "FrequencyWeighter::weighted_rms: input length");
         match &mut self.plan {
             Plan::Trivial => 0.0,
-            Plan::Even { p, q, forward, packed, scratch, .. } => {
-                for (z, pair) in packed.iter_mut().zip(input.chunks_exact(2)) {
-                    *z = Complex::new(pair[0], pair[1]);
-                }
-                forward.process_with_scratch(packed, scratch);
-                // Z'[k] = P[k] Z[k] + Q[k] conj Z[M-k], with Z[M] = Z[0].
-                let m = packed.len();
-                let mut sum = (p[0] * packed[0] + q[0] * packed[0].conj()).norm_sqr();
-                for k in 1..m {
-                    sum += (p[k] * packed[k] + q[k] * packed[m - k].conj()).norm_sqr();
-                }
-                (0.5 * sum).sqrt()
+            Plan::Even { p, q, forward, packed, weighted, scratch, .. } => {
+                packed_weighted_spectrum(input, p, q, &**forward, packed, weighted, scratch);
+                (0.5 * weighted.iter().map(|z| z.norm_sqr()).sum::<f64>()).sqrt()
             }
             Plan::Odd { .. } => {
                 let mut output = vec![0.0; self.len];
@@ -391,11 +382,11 @@ fn packed_weighted_spectrum(
         *z = Complex::new(pair[0], pair[1]);
     }
     forward.process_with_scratch(packed, scratch);
-    // k = 0 pairs Z[0] with Z[M] = Z[0]; k >= 1 pairs Z[k] with Z[M-k].
+    // Z'[k] = P[k] Z[k] + Q[k] conj Z[M-k], with Z[M] = Z[0].
+    let m = packed.len();
     weighted[0] = p[0] * packed[0] + q[0] * packed[0].conj();
-    let mirrored = packed[1..].iter().rev();
-    for ((((w, &pk), &qk), &zk), zm) in weighted.iter_mut().zip(p).zip(q).zip(packed.iter()).skip(1).zip(mirrored) {
-        *w = pk * zk + qk * zm.conj();
+    for k in 1..m {
+        weighted[k] = p[k] * packed[k] + q[k] * packed[m - k].conj();
     }
 }
 
