@@ -174,6 +174,13 @@ pub struct Evaluation {
     pub constraint_violation: f64,
 }
 
+impl Evaluation {
+    /// Meets every constraint (to 1e-9).
+    pub fn is_feasible(&self) -> bool {
+        self.constraint_violation <= 1e-9
+    }
+}
+
 /// Per-thread scratch space: the frequency weighter.
 pub struct Workspace {
     weighter: FrequencyWeighter,
@@ -344,7 +351,8 @@ impl Objective {
                 2 => run!(2),
                 3 => run!(3),
                 4 => run!(4),
-                _ => run!(5),
+                5 => run!(5),
+                _ => unreachable!("chunks of at most BATCH = 5 designs"),
             }
         }
         out
@@ -476,7 +484,7 @@ pub fn optimise(objective: &Objective, max_iterations: usize, progress: &dyn Fn(
         };
         let row = HistoryRow { evaluation: *evaluations.borrow(), iteration, eval: e };
         history.borrow_mut().push(row);
-        if e.constraint_violation <= 1e-9 && best.borrow().is_none_or(|b| e.objective < b.objective) {
+        if e.is_feasible() && best.borrow().is_none_or(|b| e.objective < b.objective) {
             *best.borrow_mut() = Some(e);
         }
         if iteration > 0 {
@@ -565,7 +573,7 @@ pub fn grid(objective: &Objective, n: usize, progress: &(dyn Fn() + Sync)) -> Re
         .collect();
     let best = cells
         .iter()
-        .filter(|e| e.constraint_violation <= 1e-9 && e.objective.is_finite())
+        .filter(|e| e.is_feasible() && e.objective.is_finite())
         .min_by(|a, b| a.objective.total_cmp(&b.objective))
         .copied()
         .ok_or_else(|| Error::numerical("grid", "no cell meets the constraints"))?;

@@ -653,7 +653,7 @@ impl Recording {
                 .with_dim_names(["damper_scale", "spring_scale"]);
             rec.log_static(format!("grid/{name}"), &rerun::Tensor::new(data)).map_err(self.fail())?;
         }
-        let feasible = |e: &Evaluation| e.constraint_violation <= 1e-9 && e.objective.is_finite();
+        let feasible = |e: &Evaluation| e.is_feasible() && e.objective.is_finite();
         let (lo, hi) = map
             .cells
             .iter()

@@ -143,8 +143,7 @@ pub fn write_grid(dir: &Path, map: &GridMap, optimum: Option<&Optimum>) -> Resul
         ],
     );
     write_text(&dir.join("grid.csv"), &text)?;
-    let values: Vec<f64> =
-        map.cells.iter().map(|e| if e.constraint_violation <= 1e-9 { e.objective } else { f64::NAN }).collect();
+    let values: Vec<f64> = map.cells.iter().map(|e| if e.is_feasible() { e.objective } else { f64::NAN }).collect();
     let mut marks = vec![("best grid cell", map.best.scales.spring, map.best.scales.damper)];
     let mut path = Vec::new();
     if let Some(o) = optimum {

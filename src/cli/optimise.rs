@@ -43,8 +43,8 @@ pub struct ProblemArgs {
     dt_s: Option<f64>,
     /// Time integrator: adams-bashforth-4 (one model evaluation a step) or runge-kutta-4 (four;
     /// the cross-check) [default: adams-bashforth-4].
-    #[arg(long, value_parser = ["adams-bashforth-4", "runge-kutta-4"])]
-    integrator: Option<String>,
+    #[arg(long, value_enum)]
+    integrator: Option<IntegratorArg>,
     /// Weights w1,w2[,w3] of eqs 21-22 [default: 1,1,1].
     #[arg(long, value_delimiter = ',')]
     weights: Option<Vec<f64>>,
@@ -98,8 +98,8 @@ impl ProblemArgs {
         if let Some(dt) = self.dt_s {
             p.dt_s = dt;
         }
-        if let Some(i) = &self.integrator {
-            p.integrator = if i == "runge-kutta-4" { Integrator::RungeKutta4 } else { Integrator::AdamsBashforth4 };
+        if let Some(i) = self.integrator {
+            p.integrator = i.into();
         }
         // The road is long enough for the run with a margin.
         p.road.length_m = p.road.length_m.max(p.speed_m_s * p.duration_s * 1.1 + 10.0);
@@ -202,6 +202,23 @@ pub struct StudyArgs {
 enum ModelArg {
     Quarter,
     Half,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum IntegratorArg {
+    #[value(name = "adams-bashforth-4")]
+    AdamsBashforth4,
+    #[value(name = "runge-kutta-4")]
+    RungeKutta4,
+}
+
+impl From<IntegratorArg> for Integrator {
+    fn from(i: IntegratorArg) -> Integrator {
+        match i {
+            IntegratorArg::AdamsBashforth4 => Integrator::AdamsBashforth4,
+            IntegratorArg::RungeKutta4 => Integrator::RungeKutta4,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
