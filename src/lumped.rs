@@ -29,6 +29,14 @@ pub struct VerticalTyre {
 }
 
 impl VerticalTyre {
+    /// The tyre of `vehicle` (its vertical stiffness and damping).
+    pub fn of(vehicle: &Vehicle) -> VerticalTyre {
+        VerticalTyre {
+            stiffness_n_per_m: vehicle.spec.tyre.vertical_stiffness_n_per_m,
+            damping_n_s_per_m: vehicle.spec.tyre.vertical_damping_n_s_per_m,
+        }
+    }
+
     /// Tyre load (N) at compression `deflection_m` and compression rate `rate_m_s`; zero once the
     /// wheel leaves the road.
     #[inline]
@@ -382,10 +390,7 @@ impl LumpedModel<1> for QuarterCar {
             sprung_mass_kg: 0.5 * a.sprung_mass_kg,
             unsprung_mass_kg: 0.5 * a.unsprung_mass_kg,
             strut: a.strut.clone(),
-            tyre: VerticalTyre {
-                stiffness_n_per_m: vehicle.spec.tyre.vertical_stiffness_n_per_m,
-                damping_n_s_per_m: vehicle.spec.tyre.vertical_damping_n_s_per_m,
-            },
+            tyre: VerticalTyre::of(vehicle),
         }
     }
 
@@ -492,10 +497,7 @@ impl LumpedModel<2> for HalfCar {
             antiroll_n_m_per_rad: a.antiroll_n_m_per_rad,
             track_m: a.track_m,
             spring_track_m: a.spring_track_m,
-            tyre: VerticalTyre {
-                stiffness_n_per_m: vehicle.spec.tyre.vertical_stiffness_n_per_m,
-                damping_n_s_per_m: vehicle.spec.tyre.vertical_damping_n_s_per_m,
-            },
+            tyre: VerticalTyre::of(vehicle),
         }
     }
 
@@ -510,16 +512,7 @@ impl LumpedModel<2> for HalfCar {
         integrator: Integrator,
         mut sink: impl FnMut(usize, &[RideSample<2>; B]),
     ) {
-        let c: [Consts; B] = std::array::from_fn(|b| {
-            let h = cars[b];
-            Consts::new(
-                h.static_deflections_m(),
-                h.sprung_mass_kg,
-                h.unsprung_mass_kg,
-                h.sprung_roll_kg_m2,
-                h.unsprung_roll_kg_m2,
-            )
-        });
+        let c: [Consts; B] = std::array::from_fn(|b| cars[b].consts());
         let (zl0, zr0) = (road.samples[0].z_left_m, road.samples[0].z_right_m);
         let z0 = 0.5 * (zl0 + zr0);
         let mut y: [[f64; 8]; B] = std::array::from_fn(|b| {
@@ -549,6 +542,12 @@ impl HalfCar {
         let x0 = self.strut.static_compression_m(0.5 * self.sprung_mass_kg * GRAVITY_M_S2);
         let d0 = 0.5 * (self.sprung_mass_kg + self.unsprung_mass_kg) * GRAVITY_M_S2 / self.tyre.stiffness_n_per_m;
         (x0, d0)
+    }
+
+    fn consts(&self) -> Consts {
+        let (m_s, m_u, i_s, i_u) =
+            (self.sprung_mass_kg, self.unsprung_mass_kg, self.sprung_roll_kg_m2, self.unsprung_roll_kg_m2);
+        Consts::new(self.static_deflections_m(), m_s, m_u, i_s, i_u)
     }
 
     /// Derivative of y = [z_s, phi_s, z_u, phi_u, z_s', phi_s', z_u', phi_u'] and the tyre loads.
