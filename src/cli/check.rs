@@ -76,6 +76,11 @@ fn speed_report(r: &SpeedRun, message: impl Fn(&Verdict) -> String) -> String {
     format!("{}: failed {}{cones}", r.speed.label(), failed.join("; "))
 }
 
+/// The testcase of one criterion, failing with `message` when it failed.
+fn criterion_case(v: &Verdict, message: String) -> TestCase {
+    TestCase { name: v.criterion.clone(), failure: (!v.pass).then_some(message), skipped: None, out: None }
+}
+
 /// The JUnit testcases of a file: one per criterion of a single run; one per amplitude and
 /// direction of a series (failing with the criteria that failed there), and a skipped one per
 /// amplitude a rollover kept from being run; one per speed of a search (never failing: what
@@ -84,15 +89,7 @@ fn speed_report(r: &SpeedRun, message: impl Fn(&Verdict) -> String) -> String {
 fn test_cases(outcome: &Outcome) -> Vec<TestCase> {
     let message = |v: &Verdict| format!("{} = {} (limit {})", v.criterion, v.value, v.limit);
     match outcome {
-        Outcome::Single(verdicts) => verdicts
-            .iter()
-            .map(|v| TestCase {
-                name: v.criterion.clone(),
-                failure: (!v.pass).then(|| message(v)),
-                skipped: None,
-                out: None,
-            })
-            .collect(),
+        Outcome::Single(verdicts) => verdicts.iter().map(|v| criterion_case(v, message(v))).collect(),
         Outcome::Search(s) => {
             let mut cases: Vec<TestCase> = s
                 .runs
@@ -114,13 +111,7 @@ fn test_cases(outcome: &Outcome) -> Vec<TestCase> {
                     out: None,
                 });
             }
-            let v = &s.verdict;
-            cases.push(TestCase {
-                name: v.criterion.clone(),
-                failure: (!v.pass).then(|| message(v)),
-                skipped: None,
-                out: None,
-            });
+            cases.push(criterion_case(&s.verdict, message(&s.verdict)));
             cases
         }
         Outcome::Series(s) => {
@@ -194,13 +185,13 @@ pub fn run(a: Args) -> Result<()> {
         };
         results.push((file.display().to_string(), outcome, started.elapsed().as_secs_f64()));
     }
-    let width =
-        results.iter().flat_map(|(_, o, _)| o.rows()).map(|r| r.verdict.criterion.len()).max().unwrap_or(0).max(28);
+    let rows: Vec<Vec<Row>> = results.iter().map(|(_, o, _)| o.rows()).collect();
+    let width = rows.iter().flatten().map(|r| r.verdict.criterion.len()).max().unwrap_or(0).max(28);
     println!("{:<34} {:<width$} {:>12} {:>12}  result", "manoeuvre", "criterion", "value", "limit");
     let mut failures = 0;
     let mut total = 0;
-    for (file, outcome, _) in &results {
-        for Row { verdict: v, counts } in outcome.rows() {
+    for ((file, outcome, _), file_rows) in results.iter().zip(rows) {
+        for Row { verdict: v, counts } in file_rows {
             if counts {
                 total += 1;
                 failures += usize::from(!v.pass);
