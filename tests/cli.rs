@@ -13,11 +13,7 @@ fn scratch(name: &str) -> PathBuf {
 
 /// A copy of the van with `from` replaced by `to`.
 fn broken_van(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
-    let text = std::fs::read_to_string("vehicles/van.toml").unwrap();
-    assert!(text.contains(from), "pattern {from} not in van.toml");
-    let p = dir.join(name);
-    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
-    p
+    common::edited_copy(dir, "vehicles/van.toml", name, from, to)
 }
 
 fn json(out: &Output) -> serde_json::Value {

@@ -32,6 +32,15 @@ fn linear_quarter_car() -> QuarterCar {
     }
 }
 
+/// Mechanical energy (J) about equilibrium of [`linear_quarter_car`] in state
+/// `[z_s, z_s', z_u, z_u']`: `m_s v_s^2/2 + m_u v_u^2/2 + k_s (z_s - z_u)^2/2 + k_t z_u^2/2`.
+fn linear_quarter_car_energy_j(y: &[f64; 4]) -> f64 {
+    0.5 * 300.0 * y[1] * y[1]
+        + 0.5 * 40.0 * y[3] * y[3]
+        + 0.5 * 20_000.0 * (y[0] - y[2]).powi(2)
+        + 0.5 * 200_000.0 * y[2] * y[2]
+}
+
 /// |s^2 Z_s / Z_r| of the linear quarter car, derived by hand from eqs 1-2:
 /// Z_s/Z_r = A T / ((m_s s^2 + A)(m_u s^2 + A + T) - A^2), A = k_s + c_s s, T = k_t + c_t s.
 fn analytic_body_accel_gain(f_hz: f64) -> f64 {
@@ -121,13 +130,7 @@ fn damped_free_decay_loses_energy_monotonically() {
     let road = RoadInput::from_fn(1e-3, 5.0, |_| (0.0, 0.0));
     for integrator in INTEGRATORS {
         let traj = qc.trajectory([0.05, 0.0, 0.0, 0.0], &road, integrator);
-        let energy = |y: &[f64; 4]| {
-            0.5 * 300.0 * y[1] * y[1]
-                + 0.5 * 40.0 * y[3] * y[3]
-                + 0.5 * 20_000.0 * (y[0] - y[2]).powi(2)
-                + 0.5 * 200_000.0 * y[2] * y[2]
-        };
-        let e: Vec<f64> = traj.iter().map(energy).collect();
+        let e: Vec<f64> = traj.iter().map(linear_quarter_car_energy_j).collect();
         for i in 1..e.len() {
             assert!(
                 e[i] <= e[i - 1] * (1.0 + 1e-12),
@@ -160,14 +163,8 @@ fn undamped_linear_quarter_car_conserves_energy() {
     let road = RoadInput::from_fn(1e-3, 5.0, |_| (0.0, 0.0));
     for integrator in INTEGRATORS {
         let traj = qc.trajectory([0.02, 0.0, 0.0, 0.0], &road, integrator);
-        let energy = |y: &[f64; 4]| {
-            0.5 * 300.0 * y[1] * y[1]
-                + 0.5 * 40.0 * y[3] * y[3]
-                + 0.5 * 20_000.0 * (y[0] - y[2]).powi(2)
-                + 0.5 * 200_000.0 * y[2] * y[2]
-        };
-        let e0 = energy(&traj[0]);
-        let worst = traj.iter().map(|y| (energy(y) / e0 - 1.0).abs()).fold(0.0, f64::max);
+        let e0 = linear_quarter_car_energy_j(&traj[0]);
+        let worst = traj.iter().map(|y| (linear_quarter_car_energy_j(y) / e0 - 1.0).abs()).fold(0.0, f64::max);
         match integrator {
             // RK4 loses (w h)^6 / 144 of the amplitude per step: ~1e-6 of the energy over 5 s for
             // the 12 Hz wheel hop.

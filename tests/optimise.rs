@@ -131,3 +131,37 @@ fn adams_bashforth_and_runge_kutta_give_the_same_indices() {
         }
     }
 }
+
+#[test]
+fn streamed_indices_equal_eqs_21_22_from_the_stored_histories() {
+    // The objective streams each run into running extremes and sums; the definitions (seed
+    // eqs 21-22) on the stored histories of the same run, transient dropped: I1 = RMS of the
+    // Wk-weighted body acceleration (ISO 2631-1, weighted record then RMS), I2 = max - min tyre
+    // load (mean of the wheels), I3 = RMS roll angle.
+    use ridelab::comfort::{Weighting, rms, weight_frequency_domain};
+    let v = Vehicle::load(Path::new("vehicles/van.toml")).unwrap();
+    for model in [Model::Quarter, Model::Half] {
+        let p = Problem::default_for(model);
+        let skip = (p.transient_s / p.dt_s).round() as usize;
+        let obj = Objective::new(&v, p.clone()).unwrap();
+        let mut ws = obj.workspace();
+        let s = Scales { spring: 0.9, damper: 1.2 };
+        let streamed = obj.indices(s, &mut ws);
+        let r = obj.response(s);
+        let a_w = rms(&weight_frequency_domain(Weighting::Wk, &r.body_accel_m_s2[skip..], 1.0 / p.dt_s));
+        let ranges: Vec<f64> = r
+            .tyre_force_n
+            .iter()
+            .map(|f| {
+                let f = &f[skip..];
+                f.iter().copied().fold(f64::NEG_INFINITY, f64::max) - f.iter().copied().fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        let range = ranges.iter().sum::<f64>() / ranges.len() as f64;
+        let roll = if r.roll_rad.is_empty() { 0.0 } else { rms(&r.roll_rad[skip..]) };
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-10 * b.abs().max(1e-30);
+        assert!(close(streamed.body_accel_wrms_m_s2, a_w), "{model:?}: a_w {} vs {a_w}", streamed.body_accel_wrms_m_s2);
+        assert_eq!(streamed.tyre_force_range_n, range, "{model:?}: tyre-force range");
+        assert!(close(streamed.roll_rms_rad, roll) || (roll == 0.0 && streamed.roll_rms_rad == 0.0), "{model:?}: roll");
+    }
+}

@@ -3,6 +3,8 @@
 //! per `history.csv` row) and `ridelab grid` (the map equal to `grid.csv`); the blueprints of
 //! `ridelab run`, its FMVSS 126 series and `verify` show only entities the recordings hold.
 
+mod common;
+
 use re_chunk::Chunk;
 use ridelab::manoeuvre::{ManoeuvreSpec, run};
 use ridelab::metrics::compute;
@@ -10,7 +12,6 @@ use ridelab::recording::Recording;
 use ridelab::vehicle::Vehicle;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 #[test]
 fn recording_decodes_and_holds_the_documented_entities() {
@@ -62,15 +63,11 @@ fn recording_decodes_and_holds_the_documented_entities() {
 // Recordings of `ridelab optimise` and `ridelab grid` (README "Recording layout").
 
 fn ridelab(args: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ridelab")).args(args).output().expect("binary runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    common::ridelab_ok(args);
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ridelab-rec-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("rec", name)
 }
 
 /// A decoded recording: its data chunks, its blueprint's chunks, and the blueprint activation

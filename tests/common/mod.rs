@@ -11,9 +11,18 @@ pub fn ridelab(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ridelab")).args(args).output().expect("binary runs")
 }
 
-/// A fresh scratch directory for one test (per process, so parallel test binaries do not meet).
+/// Runs the `ridelab` binary with `args` and asserts it succeeded.
+pub fn ridelab_ok(args: &[&str]) -> Output {
+    let out = ridelab(args);
+    assert!(out.status.success(), "ridelab {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    out
+}
+
+/// A fresh (emptied) scratch directory for one test (per process, so parallel test binaries do
+/// not meet).
 pub fn scratch(suite: &str, name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("ridelab-{suite}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
 }
