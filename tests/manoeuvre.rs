@@ -1062,3 +1062,60 @@ fn sis_runs_both_directions_and_the_symmetric_van_gives_the_same_delta_0_3g() {
     let mean = ridelab::manoeuvre::delta_0_3g_deg(Path::new("sis.toml"), file, &v).unwrap();
     assert!((mean - 0.5 * (left - right)).abs() < 1e-12);
 }
+
+#[test]
+fn fmvss126_measures_match_a_synthetic_run_worked_by_hand() {
+    // FMVSS 126 S5.2 on a yaw rate and path given in closed form: beginning of steer 1.0 s,
+    // completion 3.0 s; first lobe left (0.2 sin), the reversed lobe -P sin(pi (t - 1.5) / 1.5)
+    // with its peak P = 0.5 rad/s at 2.25 s, then -P/2 e^(-(t - 3)/0.5). By hand: ratio at
+    // completion + 1.00 s = 0.5 e^-2 = 0.067668, at + 1.75 s = 0.5 e^-3.5 = 0.015099; the CoG
+    // moves y = 1.5 (t - 1)^2 to the left, so at 1.07 s after the beginning of steer it is
+    // 1.5 * 1.07^2 = 1.71735 m over.
+    use ridelab::driver::{LateralPath, Path as RefPath};
+    use ridelab::manoeuvre::Course;
+    let p = 0.5;
+    let yaw_rate = |t: f64| {
+        if t < 1.0 {
+            0.0
+        } else if t < 1.5 {
+            0.2 * (std::f64::consts::PI * (t - 1.0) / 0.5).sin()
+        } else if t < 3.0 {
+            -p * (std::f64::consts::PI * (t - 1.5) / 1.5).sin()
+        } else {
+            -0.5 * p * (-(t - 3.0) / 0.5).exp()
+        }
+    };
+    let states = (0..=6000)
+        .map(|i| {
+            let t = i as f64 * 1e-3;
+            VehicleState {
+                t_s: t,
+                position_m: [20.0 * t, if t > 1.0 { 1.5 * (t - 1.0).powi(2) } else { 0.0 }, 0.8],
+                angular_velocity_body_rad_s: [0.0, 0.0, yaw_rate(t)],
+                velocity_body_m_s: [20.0, 0.0, 0.0],
+                ..Default::default()
+            }
+        })
+        .collect();
+    let t = Telemetry {
+        states,
+        dt_s: 1e-3,
+        ending: "time limit".into(),
+        steer_window_s: Some((1.0, Some(3.0))),
+        amplitude_rad: Some(1.0),
+        ..Default::default()
+    };
+    let course = Course {
+        path: RefPath::Lateral(LateralPath { x0_m: 0.0, dx_m: 1.0, y_m: vec![0.0; 200] }),
+        cones: vec![],
+        start_m: [0.0, 0.0],
+        entry_x_m: None,
+    };
+    let f = compute(&van(), &course, &t).fmvss126.expect("the measures are taken");
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    assert!(rel(f.peak_yaw_rate_deg_s, p.to_degrees()) < 1e-9, "peak {}", f.peak_yaw_rate_deg_s);
+    // Samples at or just after the instants: 1 ms of a 0.5 s decay is 0.2 %.
+    assert!(rel(f.yaw_rate_ratio_1_00_s, 0.5 * (-2.0f64).exp()) < 3e-3, "{}", f.yaw_rate_ratio_1_00_s);
+    assert!(rel(f.yaw_rate_ratio_1_75_s, 0.5 * (-3.5f64).exp()) < 3e-3, "{}", f.yaw_rate_ratio_1_75_s);
+    assert!(rel(f.lateral_displacement_1_07_s_m, 1.5 * 1.07f64.powi(2)) < 3e-3, "{}", f.lateral_displacement_1_07_s_m);
+}
