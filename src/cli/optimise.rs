@@ -373,9 +373,12 @@ pub fn run_study(a: StudyArgs) -> Result<()> {
     curves.save(&curves_path)?;
     // Verification in the full vehicle (seed section 5.3), when the vehicle file describes one.
     if vehicle.spec.full_vehicle.is_some() {
-        let comparisons = ridelab::verify::compare(&vehicle, &curves, &super::verify::default_manoeuvres())?;
-        ridelab::verify::write_report(&a.out.join("verify"), &a.problem.vehicle, &curves_path, &comparisons)?;
-        ridelab::verify::write_recording(&a.out.join("verify"), &vehicle, &curves, &comparisons)?;
+        let comparisons = super::verify::compare_and_write(
+            &a.out.join("verify"),
+            (&a.problem.vehicle, &vehicle),
+            (&curves_path, &curves),
+            &super::verify::default_manoeuvres(),
+        )?;
         if !a.json {
             super::verify::print_summary(&comparisons);
             println!("wrote {}", a.out.join("verify/report.md").display());

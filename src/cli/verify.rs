@@ -35,15 +35,27 @@ pub fn run(a: Args) -> Result<()> {
     let vehicle = Vehicle::load(&a.vehicle)?;
     let curves = CurvesFile::load(&a.curves)?;
     let manoeuvres = if a.manoeuvres.is_empty() { default_manoeuvres() } else { a.manoeuvres.clone() };
-    let comparisons = ridelab::verify::compare(&vehicle, &curves, &manoeuvres)?;
-    ridelab::verify::write_report(&a.out, &a.vehicle, &a.curves, &comparisons)?;
-    ridelab::verify::write_recording(&a.out, &vehicle, &curves, &comparisons)?;
+    let comparisons = compare_and_write(&a.out, (&a.vehicle, &vehicle), (&a.curves, &curves), &manoeuvres)?;
     print_summary(&comparisons);
     println!("wrote {}", a.out.join("report.md").display());
     Ok(())
 }
 
 /// Prints the headline comparison of each manoeuvre.
+/// Runs `manoeuvres` with the default and the optimised curves and writes `report.md`, its
+/// figures and `recording.rrd` to `out` (`ridelab verify`, and the end of `ridelab study`).
+pub fn compare_and_write(
+    out: &std::path::Path,
+    (vehicle_path, vehicle): (&std::path::Path, &Vehicle),
+    (curves_path, curves): (&std::path::Path, &CurvesFile),
+    manoeuvres: &[PathBuf],
+) -> Result<Vec<ridelab::verify::Comparison>> {
+    let comparisons = ridelab::verify::compare(vehicle, curves, manoeuvres)?;
+    ridelab::verify::write_report(out, vehicle_path, curves_path, &comparisons)?;
+    ridelab::verify::write_recording(out, vehicle, curves, &comparisons)?;
+    Ok(comparisons)
+}
+
 pub fn print_summary(comparisons: &[ridelab::verify::Comparison]) {
     for c in comparisons {
         let (d, o) = (&c.default.2, &c.optimised.2);
