@@ -1119,3 +1119,78 @@ fn fmvss126_measures_match_a_synthetic_run_worked_by_hand() {
     assert!(rel(f.yaw_rate_ratio_1_75_s, 0.5 * (-3.5f64).exp()) < 3e-3, "{}", f.yaw_rate_ratio_1_75_s);
     assert!(rel(f.lateral_displacement_1_07_s_m, 1.5 * 1.07f64.powi(2)) < 3e-3, "{}", f.lateral_displacement_1_07_s_m);
 }
+
+#[test]
+fn cone_hits_follow_the_body_footprint_placed_by_hand() {
+    // The footprint is the body's length x width (4.569 m x 1.844 m) centred 0.5 (a - b) =
+    // -0.08515 m ahead of the CoG along the heading. With the van at (10, 5) heading 30 deg,
+    // cones placed in body axes 5 mm inside or outside each edge, then turned into world axes by
+    // hand, must be hit exactly when inside.
+    use ridelab::driver::{LateralPath, Path as RefPath};
+    use ridelab::manoeuvre::{Cone, ConeEdge, ConeStation, Course};
+    let v = van();
+    let g = &v.spec.geometry;
+    let centre = 0.5 * (g.cg_to_front_axle_m - g.cg_to_rear_axle_m);
+    let (hl, hw) = (0.5 * g.length_m, 0.5 * g.width_m);
+    let yaw = 30f64.to_radians();
+    let body = [
+        (centre + hl - 0.005, hw - 0.005, true),
+        (centre + hl + 0.005, 0.0, false),
+        (centre, -(hw + 0.005), false),
+        (centre - hl + 0.005, -(hw - 0.005), true),
+        (centre - hl - 0.005, 0.0, false),
+    ];
+    let cones: Vec<Cone> = body
+        .iter()
+        .map(|&(lx, ly, _)| Cone {
+            x_m: 10.0 + lx * yaw.cos() - ly * yaw.sin(),
+            y_m: 5.0 + lx * yaw.sin() + ly * yaw.cos(),
+            section: 1,
+            edge: ConeEdge::Left,
+            station: ConeStation::Start,
+        })
+        .collect();
+    let state = VehicleState {
+        t_s: 0.5,
+        position_m: [10.0, 5.0, 0.8],
+        roll_pitch_yaw_rad: [0.0, 0.0, yaw],
+        ..Default::default()
+    };
+    let t = Telemetry { states: vec![state; 8], dt_s: 1e-3, ending: "time limit".into(), ..Default::default() };
+    let course = Course {
+        path: RefPath::Lateral(LateralPath { x0_m: 0.0, dx_m: 1.0, y_m: vec![0.0; 50] }),
+        cones: cones.clone(),
+        start_m: [0.0, 0.0],
+        entry_x_m: None,
+    };
+    let hits = compute(&v, &course, &t).cone_hits;
+    for (cone, &(_, _, inside)) in cones.iter().zip(&body) {
+        assert_eq!(hits.iter().any(|h| h.cone == *cone), inside, "{cone:?}");
+    }
+    assert_eq!(hits.len(), 2, "each cone is counted once");
+}
+
+#[test]
+fn delta_0_3g_is_the_handwheel_at_the_centre_of_the_first_0_5_s_window_reaching_0_3_g() {
+    // A linear ramp, a_y = k t and handwheel = c t: the trailing 0.5 s mean of a_y is
+    // k (t - 0.25), which reaches 0.3 g at t* = 0.3 g / k + 0.25; the handwheel at the window's
+    // centre t* - 0.25 is c 0.3 g / k exactly (the mean of a linear signal is its centre value).
+    let (k, c) = (0.5, 2f64.to_radians());
+    let g = ridelab::vehicle::GRAVITY_M_S2;
+    let states = (0..20_000)
+        .map(|i| {
+            let t = i as f64 * 1e-3;
+            VehicleState {
+                t_s: t,
+                acceleration_body_m_s2: [0.0, k * t, 0.0],
+                handwheel_rad: c * t,
+                ..Default::default()
+            }
+        })
+        .collect();
+    let t = Telemetry { states, dt_s: 1e-3, ending: "time limit".into(), ..Default::default() };
+    let d = ridelab::metrics::handwheel_at_0_3g(&t).expect("0.3 g is reached");
+    let expected = (c * 0.3 * g / k).to_degrees();
+    // One sample of the ramp is c dt = 0.002 deg.
+    assert!((d - expected).abs() <= 2.0 * (c * 1e-3).to_degrees(), "{d} vs {expected} deg");
+}
