@@ -4,11 +4,12 @@
 //!
 //! A plain harness: each figure is the median of repeated timings.
 
-use ridelab::characteristic::Scales;
-use ridelab::comfort::{FrequencyWeighter, Weighting};
-use ridelab::lumped::Integrator;
-use ridelab::optimise::{Model, Objective, Problem, grid, optimise};
-use ridelab::vehicle::Vehicle;
+use ridelab::foundation::characteristic::Scales;
+use ridelab::foundation::signal::iso2631::{FrequencyWeighter, Weighting};
+use ridelab::foundation::vehicle::Vehicle;
+use ridelab::seed::lumped::Integrator;
+use ridelab::seed::objective::{Model, Objective, Problem};
+use ridelab::seed::optimise::{grid, optimise};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;

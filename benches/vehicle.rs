@@ -2,9 +2,9 @@
 //! a 20 s straight run at 72 km/h over an ISO 8608 class C road, split into rapier's step and
 //! ridelab's force computations. Run with `cargo bench --bench vehicle`.
 
-use ridelab::road::{Profile, RoadClass, RoadSpec, RoadSurface, Spectrum};
-use ridelab::sim::{Inputs, JointKind, SimOptions, Simulation, StartPose};
-use ridelab::vehicle::Vehicle;
+use ridelab::foundation::road::{Profile, RoadClass, RoadSpec, RoadSurface, Spectrum};
+use ridelab::foundation::vehicle::Vehicle;
+use ridelab::verification::sim::{Inputs, JointKind, SimOptions, Simulation, StartPose};
 use std::path::Path;
 use std::time::Instant;
 

@@ -3,9 +3,9 @@
 //! run) with default and optimised curves; and writing their Rerun recording (target: no more
 //! than 20 % of the runs). Run with `cargo bench --bench verify`.
 
-use ridelab::characteristic::Scales;
-use ridelab::curves::{AxleCurves, CurvesFile};
-use ridelab::vehicle::Vehicle;
+use ridelab::foundation::characteristic::Scales;
+use ridelab::foundation::curves::{AxleCurves, CurvesFile};
+use ridelab::foundation::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -21,7 +21,7 @@ fn main() {
     let mut times: Vec<f64> = (0..3)
         .map(|_| {
             let t = Instant::now();
-            let c = ridelab::verify::compare(&v, &curves, &files).expect("runs");
+            let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files).expect("runs");
             std::hint::black_box(c);
             t.elapsed().as_secs_f64()
         })
@@ -31,12 +31,12 @@ fn main() {
         "verify, six runs (plus four SIS runs for delta_0.3g: two fishhooks, each direction): median {:.3} s of 3",
         times[1]
     );
-    let c = ridelab::verify::compare(&v, &curves, &files).expect("runs");
+    let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files).expect("runs");
     let dir = std::env::temp_dir().join("ridelab-bench-verify");
     let mut rec: Vec<f64> = (0..3)
         .map(|_| {
             let t = Instant::now();
-            ridelab::verify::write_recording(&dir, &v, &curves, &c).expect("records");
+            ridelab::report::verify::write_recording(&dir, &v, &curves, &c).expect("records");
             t.elapsed().as_secs_f64()
         })
         .collect();

@@ -1,6 +1,6 @@
 //! Force laws (seed eqs 15-16, tables, stops) against hand-computed values.
 
-use ridelab::characteristic::*;
+use ridelab::foundation::characteristic::*;
 use std::path::Path;
 
 fn p() -> &'static Path {

@@ -74,7 +74,8 @@ fn comfort_command_reports_iso_2631_metrics() {
     }
     std::fs::write(&csv, s).unwrap();
     let j = json(&ridelab(&["comfort", csv.to_str().unwrap(), "--weighting", "wk", "--json"]));
-    let wk4 = ridelab::comfort::response(ridelab::comfort::Weighting::Wk, 4.0).norm();
+    let wk4 =
+        ridelab::foundation::signal::iso2631::response(ridelab::foundation::signal::iso2631::Weighting::Wk, 4.0).norm();
     assert!((j["a_rms"].as_f64().unwrap() - 0.5f64.sqrt()).abs() < 1e-6);
     assert!((j["a_w"].as_f64().unwrap() - wk4 * 0.5f64.sqrt()).abs() < 1e-6);
     for key in ["vdv", "crest_factor", "band"] {
@@ -120,7 +121,7 @@ fn optimise_and_grid_commands_write_their_outputs() {
         assert!(d.join(f).exists(), "{f}");
     }
     // The curves file reads back and carries the scales.
-    let curves = ridelab::curves::CurvesFile::load(&d.join("optimised.toml")).unwrap();
+    let curves = ridelab::foundation::curves::CurvesFile::load(&d.join("optimised.toml")).unwrap();
     let front = curves.front.unwrap();
     assert_eq!(front.spring_scale, j["scales"]["spring"].as_f64().unwrap());
     let g = json(&ridelab(&["grid", "quarter", "--n", "11", "--out", d.to_str().unwrap(), "--json"]));
@@ -231,7 +232,7 @@ fn bad_input_gives_one_line_naming_file_key_and_reason() {
     // 20. A curves file with a bad scale.
     let curves = d.join("curves.toml");
     std::fs::write(&curves, "vehicle = \"v\"\n[front]\nmodel = \"quarter\"\nspring_scale = -1.0\ndamper_scale = 1.0\nobjective_initial = 2.0\nobjective_final = 1.9\n[front.spring]\ntype = \"linear\"\nrate_n_per_m = 1.0\n[front.damper]\ntype = \"linear\"\ncoefficient_n_s_per_m = 1.0\n").unwrap();
-    let e = ridelab::curves::CurvesFile::load(&curves).unwrap_err().to_string();
+    let e = ridelab::foundation::curves::CurvesFile::load(&curves).unwrap_err().to_string();
     assert!(e.contains("curves.toml") && e.contains("front.spring_scale"), "{e}");
 }
 

@@ -1,7 +1,7 @@
-//! Integration tests of `ridelab::comfort` (ISO 2631-1:1997 frequency weighting and comfort
+//! Integration tests of `ridelab::foundation::signal::iso2631` (ISO 2631-1:1997 frequency weighting and comfort
 //! metrics). Each test names the independent reference it checks against.
 
-use ridelab::comfort::*;
+use ridelab::foundation::signal::iso2631::*;
 use std::f64::consts::{PI, SQRT_2};
 
 // ---------------------------------------------------------------------------------------------

@@ -1,7 +1,7 @@
 //! Driver inputs against their definitions: the FMVSS 126 sine-with-dwell profile, the NHTSA
 //! fishhook's roll-rate dwell, the SIS ramp, and the pure-pursuit steer on a circle.
 
-use ridelab::driver::{CirclePath, LateralPath, Path, PurePursuit, RobotState, SteeringRobot};
+use ridelab::verification::manoeuvre::driver::{CirclePath, LateralPath, Path, PurePursuit, RobotState, SteeringRobot};
 
 #[test]
 fn sine_with_dwell_follows_fmvss_126() {

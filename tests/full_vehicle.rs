@@ -3,9 +3,9 @@
 
 mod common;
 
-use ridelab::road::RoadSurface;
-use ridelab::sim::{Inputs, SimOptions, Simulation, StartPose};
-use ridelab::vehicle::{GRAVITY_M_S2, Vehicle};
+use ridelab::foundation::road::RoadSurface;
+use ridelab::foundation::vehicle::{GRAVITY_M_S2, Vehicle};
+use ridelab::verification::sim::{Inputs, SimOptions, Simulation, StartPose};
 use std::path::Path;
 
 fn van() -> Vehicle {
@@ -49,9 +49,9 @@ fn statics_sum_of_tyre_loads_is_the_weight_and_the_split_follows_the_cog() {
 #[test]
 fn bounce_pitch_and_wheel_hop_frequencies_match_the_linearised_model_within_3_percent() {
     // Free vibration of the rapier model (dampers off) against the undamped linear 7-DOF model
-    // built independently from the same rates and masses (ridelab::linear).
+    // built independently from the same rates and masses (ridelab::verification::linear).
     let v = van();
-    let r = ridelab::inspect::inspect(&v).unwrap();
+    let r = ridelab::verification::inspect::inspect(&v).unwrap();
     for (name, measured) in [
         ("bounce", r.measured.bounce_hz),
         ("pitch", r.measured.pitch_hz),
@@ -74,14 +74,14 @@ fn steady_cornering_yaw_rate_gain_matches_the_single_track_model_within_5_percen
     // against the linear single-track model v / (L + K v^2) from the same axle loads and tyre
     // cornering stiffnesses (Gillespie eq 6-21).
     let v = van();
-    let tyre = ridelab::tyre::read_tir(&v.resolve(&v.full().unwrap().tyre_file)).unwrap();
-    let st = ridelab::linear::SingleTrack::new(&v, |fz| tyre.cornering_stiffness_n_per_rad(fz));
+    let tyre = ridelab::verification::tyre::read_tir(&v.resolve(&v.full().unwrap().tyre_file)).unwrap();
+    let st = ridelab::verification::linear::SingleTrack::new(&v, |fz| tyre.cornering_stiffness_n_per_rad(fz));
     let ratio = v.full().unwrap().steering_ratio;
     let handwheel = 20f64.to_radians();
     let delta = handwheel / ratio;
     let l = v.wheelbase_m();
     for speed in [6.0, 10.0, 14.0] {
-        let turn = ridelab::inspect::steady_turn(&v, speed, handwheel, 12.0).unwrap();
+        let turn = ridelab::verification::inspect::steady_turn(&v, speed, handwheel, 12.0).unwrap();
         let (r, ay, roll) = (turn.yaw_rate_rad_s, turn.lateral_accel_m_s2, turn.roll_rad);
         assert!(ay.abs() < 0.2 * GRAVITY_M_S2, "a_y {ay} above 0.2 g at {speed} m/s");
         let gain = r / delta;

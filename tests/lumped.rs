@@ -1,10 +1,10 @@
 //! Lumped models (seed eqs 1-8) against independent references: the analytic transfer function
 //! of the linear quarter car, static equilibrium, energy dissipation, and symmetry.
 
-use ridelab::characteristic::Strut;
-use ridelab::characteristic::{DamperSpec, SpringSpec, StrutSpec};
-use ridelab::lumped::{HalfCar, Integrator, LumpedModel, QuarterCar, RoadInput, RoadSample, VerticalTyre};
-use ridelab::vehicle::{AxlePosition, GRAVITY_M_S2, Vehicle};
+use ridelab::foundation::characteristic::Strut;
+use ridelab::foundation::characteristic::{DamperSpec, SpringSpec, StrutSpec};
+use ridelab::foundation::vehicle::{AxlePosition, GRAVITY_M_S2, Vehicle};
+use ridelab::seed::lumped::{HalfCar, Integrator, LumpedModel, QuarterCar, RoadInput, RoadSample, VerticalTyre};
 use std::f64::consts::PI;
 use std::path::Path;
 

@@ -7,18 +7,19 @@
 
 mod common;
 
+use common::run;
 use common::{fails_with, ridelab};
-use ridelab::driver::SteeringRobot;
-use ridelab::manoeuvre::{
-    AmplitudeSeries, ManoeuvreSpec, SearchOutcome, SearchSpeed, SpeedSearch, SteerDirection, SteeringSpec, Telemetry,
-    run, run_series, run_speed_search,
+use ridelab::foundation::vehicle::Vehicle;
+use ridelab::verification::manoeuvre::driver::SteeringRobot;
+use ridelab::verification::manoeuvre::{
+    AmplitudeSeries, Ending, Manoeuvre, ManoeuvreSpec, SearchSpeed, SpeedSearch, SteerDirection, SteeringSpec,
+    Telemetry,
 };
-use ridelab::metrics::{
-    SeriesResult, SeriesRun, SpeedRun, SpeedSearchResult, Verdict, body_point_accel_m_s2, compute, step_response,
-    verdicts,
+use ridelab::verification::metrics::{Verdict, body_point_accel_m_s2, compute, step_response, verdicts};
+use ridelab::verification::procedure::{
+    SearchOutcome, SeriesResult, SeriesRun, SpeedRun, SpeedSearchResult, run_series, run_speed_search,
 };
-use ridelab::sim::VehicleState;
-use ridelab::vehicle::Vehicle;
+use ridelab::verification::sim::VehicleState;
 use std::path::Path;
 
 fn van() -> Vehicle {
@@ -41,7 +42,9 @@ fn iso3888_1_cones_follow_the_standard_for_the_van_width() {
         let c = &course.cones[6 * i + 1];
         assert!((c.y_m - (yc - w / 2.0)).abs() < 1e-9, "{c:?}");
     }
-    let ridelab::driver::Path::Lateral(path) = &course.path else { panic!("a lane change has a lateral path") };
+    let ridelab::verification::manoeuvre::driver::Path::Lateral(path) = &course.path else {
+        panic!("a lane change has a lateral path")
+    };
     assert!((path.y_at(x0 + 57.5) - 3.5).abs() < 1e-9);
     assert!(path.y_at(x0 + 7.0).abs() < 1e-9 && path.y_at(x0 + 102.0).abs() < 1e-9);
 }
@@ -52,7 +55,7 @@ fn straight_ride_run_keeps_the_lane_and_its_psds_integrate_to_the_variance() {
     let spec = ManoeuvreSpec::load(file).unwrap();
     let v = van();
     let (course, t) = run(&spec, file, &v).unwrap();
-    assert_eq!(t.ending, "time limit");
+    assert_eq!(t.ending, Ending::TimeLimit);
     let m = compute(&v, &course, &t);
     assert!(m.max_path_deviation_m < 0.05, "path deviation {}", m.max_path_deviation_m);
     assert!(m.cone_hits.is_empty() && !m.two_wheel_lift && !m.rollover);
@@ -63,7 +66,7 @@ fn straight_ride_run_keeps_the_lane_and_its_psds_integrate_to_the_variance() {
     let mean = a.iter().sum::<f64>() / a.len() as f64;
     let var = a.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / a.len() as f64;
     let p = &m.body_accel_psd[0];
-    let df = p.frequency_hz[1] - p.frequency_hz[0];
+    let df = p.frequency[1] - p.frequency[0];
     let integral: f64 = p.density.iter().sum::<f64>() * df;
     assert!((integral / var - 1.0).abs() < 0.05, "PSD integral {integral} vs variance {var}");
 }
@@ -81,10 +84,10 @@ fn a_rollover_ends_the_run_with_a_rollover_result() {
     spec.driver.min_look_ahead_m = 6.0;
     let v = van();
     let (course, t) = run(&spec, file, &v).unwrap();
-    assert_eq!(t.ending, "rollover");
+    assert_eq!(t.ending, Ending::Rollover);
     let m = compute(&v, &course, &t);
     assert!(m.rollover && m.max_abs_roll_deg >= 60.0);
-    let verdicts = ridelab::metrics::verdicts(&spec.criteria, &m);
+    let verdicts = ridelab::verification::metrics::verdicts(&spec.criteria, &m);
     assert!(verdicts.iter().any(|v| v.criterion == "no rollover" && !v.pass));
 }
 
@@ -114,13 +117,13 @@ fn the_default_van_passes_iso3888_1_at_80_kmh_without_a_cone_hit() {
     let v = van();
     let (course, t) = run(&spec, file, &v).unwrap();
     let m = compute(&v, &course, &t);
-    assert_eq!(t.ending, "stopped", "the run ends with the stop");
+    assert_eq!(t.ending, Ending::Stopped, "the run ends with the stop");
     assert!(m.cone_hits.is_empty(), "cones hit: {:?}", m.cone_hits);
     assert!(!m.two_wheel_lift && !m.rollover);
     // The entry speed is held into the course (80 km/h within 1 km/h at section 1).
     let at_entry = t.states.iter().find(|s| s.position_m[0] >= 200.0).unwrap();
     assert!((at_entry.velocity_body_m_s[0] * 3.6 - 80.0).abs() < 1.0, "{} km/h", at_entry.velocity_body_m_s[0] * 3.6);
-    let verdicts = ridelab::metrics::verdicts(&spec.criteria, &m);
+    let verdicts = ridelab::verification::metrics::verdicts(&spec.criteria, &m);
     assert!(verdicts.iter().all(|v| v.pass), "{verdicts:?}");
 }
 
@@ -149,17 +152,17 @@ fn check_exits_non_zero_and_writes_junit_failures() {
 
 #[test]
 fn verify_compares_default_and_optimised_curves_and_writes_the_report() {
-    use ridelab::characteristic::Scales;
-    use ridelab::curves::{AxleCurves, CurvesFile};
+    use ridelab::foundation::characteristic::Scales;
+    use ridelab::foundation::curves::{AxleCurves, CurvesFile};
     let v = van();
     // Softer front springs and dampers (like the study's optimum): the ride run's weighted body
     // acceleration above the front wheels falls, the report holds both runs.
     let mut curves = CurvesFile { vehicle: "vehicles/van.toml".into(), ..Default::default() };
     curves.front = Some(AxleCurves::new("quarter", &v.spec.front, Scales { spring: 0.83, damper: 0.6 }, 2.0, 1.84));
     let files = [std::path::PathBuf::from("manoeuvres/ride.toml")];
-    let c = ridelab::verify::compare(&v, &curves, &files).unwrap();
+    let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files).unwrap();
     assert_eq!(c.len(), 1);
-    let (d, o) = (&c[0].default.2, &c[0].optimised.2);
+    let (d, o) = (&c[0].default.metrics, &c[0].optimised.metrics);
     assert!(
         o.body_accel_wk_rms_m_s2[0] < d.body_accel_wk_rms_m_s2[0],
         "{:?} vs {:?}",
@@ -167,7 +170,8 @@ fn verify_compares_default_and_optimised_curves_and_writes_the_report() {
         d.body_accel_wk_rms_m_s2
     );
     let dir = std::env::temp_dir().join(format!("ridelab-verify-{}", std::process::id()));
-    ridelab::verify::write_report(&dir, Path::new("vehicles/van.toml"), Path::new("optimised.toml"), &c).unwrap();
+    ridelab::report::verify::write_report(&dir, Path::new("vehicles/van.toml"), Path::new("optimised.toml"), &c)
+        .unwrap();
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(md.contains("| metric | default | optimised | change |") && md.contains("max \\|roll\\| (deg)"));
     for f in
@@ -189,7 +193,7 @@ fn sis_finds_delta_0_3g_near_the_single_track_value() {
     let (course, t) = run(&spec, file, &v).unwrap();
     let m = compute(&v, &course, &t);
     let d = m.handwheel_at_0_3g_deg.expect("0.3 g reached");
-    let g = ridelab::vehicle::GRAVITY_M_S2;
+    let g = ridelab::foundation::vehicle::GRAVITY_M_S2;
     let vx: f64 = 80.0 / 3.6;
     let steady = (19.0 * v.wheelbase_m() * 0.3 * g / (vx * vx)).to_degrees();
     assert!(d > steady && d < 1.35 * steady, "delta_0.3g {d:.2} deg vs single track {steady:.2} deg");
@@ -201,13 +205,13 @@ fn fishhook_at_50_mph_completes_and_reports_roll_and_wheel_lift() {
     let spec = ManoeuvreSpec::load(file).unwrap();
     let v = van();
     let (course, t) = run(&spec, file, &v).unwrap();
-    assert!(t.ending == "rollover" || t.ending == "time limit", "{}", t.ending);
+    assert!(t.ending == Ending::Rollover || t.ending == Ending::TimeLimit, "{}", t.ending);
     let m = compute(&v, &course, &t);
     // 6.5 x delta_0.3g of the SIS run.
     let amp = m.steering_amplitude_deg.unwrap();
     assert!(amp > 6.5 * 16.0 && amp < 6.5 * 16.0 * 1.35, "amplitude {amp}");
     assert!(m.max_abs_roll_deg > 3.0 && m.max_two_wheel_lift_m >= 0.0);
-    let verdicts = ridelab::metrics::verdicts(&spec.criteria, &m);
+    let verdicts = ridelab::verification::metrics::verdicts(&spec.criteria, &m);
     assert!(verdicts.iter().any(|v| v.criterion.starts_with("two-wheel lift")));
 }
 
@@ -240,7 +244,7 @@ fn sine_with_dwell_computes_the_fmvss126_criteria() {
     assert!(f.lateral_displacement_1_07_s_m > 0.5);
     assert!(!f.responsiveness_applies, "3.5 x delta_0.3g is below the 5 x of the responsiveness limit");
     assert!(m.step_response.is_none(), "no step-response measures for a sine with dwell");
-    let verdicts = ridelab::metrics::verdicts(&spec.criteria, &m);
+    let verdicts = ridelab::verification::metrics::verdicts(&spec.criteria, &m);
     assert!(verdicts.iter().filter(|v| v.criterion.starts_with("FMVSS 126")).count() == 2);
 }
 
@@ -317,7 +321,7 @@ fn step_response_measures_match_an_analytic_second_order_response() {
         })
         .collect();
     let robot = SteeringRobot::Step { start_s: 1.0, angle_rad: h, rate_rad_s: h / 0.05 };
-    let mut t = Telemetry { states, dt_s: 1e-3, ending: "time limit".into(), robot: Some(robot), ..Default::default() };
+    let mut t = Telemetry { states, robot: Some(robot), ..Telemetry::new(1e-3) };
     let s = step_response(&t).expect("a step");
     // Analytic references: peak at pi / w_d with overshoot exp(-pi zeta / sqrt(1 - zeta^2)) =
     // exp(-1.3711) = 0.2538; the first-order lag reaches 90 % at T ln 10 = 0.3454 s; the
@@ -382,8 +386,8 @@ fn step_steer_response_times_are_plausible_and_the_gain_is_near_the_single_track
     // cornering stiffness is proportional to load, so the single track has K = 0; the rapier van
     // understeers (camber with roll; about 0.4 deg/g at this 0.44 g), which at 80 km/h lowers
     // the gain by 12.6 % (measured). Checked: below the neutral-steer gain, by less than 15 %.
-    let tyre = ridelab::tyre::read_tir(&v.resolve(&v.full().unwrap().tyre_file)).unwrap();
-    let st = ridelab::linear::SingleTrack::new(&v, |fz| tyre.cornering_stiffness_n_per_rad(fz));
+    let tyre = ridelab::verification::tyre::read_tir(&v.resolve(&v.full().unwrap().tyre_file)).unwrap();
+    let st = ridelab::verification::linear::SingleTrack::new(&v, |fz| tyre.cornering_stiffness_n_per_rad(fz));
     let expected = st.yaw_rate_gain_per_s(s.speed_steady_m_s) / v.full().unwrap().steering_ratio;
     let ratio = s.yaw_rate_gain_per_s / expected;
     eprintln!(
@@ -457,7 +461,9 @@ fn series_result(spec: &ManoeuvreSpec, v: &Vehicle) -> (SeriesResult, Vec<f64>) 
     let file = Path::new("manoeuvres/sine-with-dwell.toml");
     let mut runs = Vec::new();
     let mut order = Vec::new();
-    let outcome = run_series(spec, file, v, |a, course, t| {
+    let m = Manoeuvre::new(file, spec.clone()).unwrap();
+    let outcome = run_series(&m, v, |a, r| {
+        let (course, t) = (r.course, r.telemetry);
         assert_eq!(t.amplitude_multiple, Some(a.sis_multiple));
         assert!((t.amplitude_rad.unwrap().to_degrees() - a.signed_deg()).abs() < 1e-9);
         let m = compute(v, &course, &t);
@@ -767,7 +773,7 @@ fn constant_radius_gradients_agree_with_inspect_within_10_percent() {
     let m = compute(&v, &course, &t);
     let cr = m.constant_radius.as_ref().expect("a constant-radius run reports its gradients");
     assert!(cr.turns.len() >= 40, "{} quasi-steady windows", cr.turns.len());
-    let inspection = ridelab::inspect::inspect(&v).unwrap();
+    let inspection = ridelab::verification::inspect::inspect(&v).unwrap();
     let cs = &inspection.steady_state;
     for (name, a, b) in [
         ("understeer gradient", cr.understeer_gradient_deg_per_g, cs.understeer_gradient_deg_per_g),
@@ -848,7 +854,7 @@ fn speed_run(index: usize, kmh: f64, pass: bool) -> SpeedRun {
     SpeedRun {
         speed: SearchSpeed { index, entry_kmh: kmh },
         measured_entry_kmh: Some(kmh),
-        ending: "stopped".into(),
+        ending: Ending::Stopped,
         cone_hits: vec![],
         two_wheel_lift: false,
         max_two_wheel_lift_m: 0.0,
@@ -894,7 +900,8 @@ fn the_iso3888_2_search_finds_the_highest_entry_speed_before_the_first_failure()
     let spec = ManoeuvreSpec::load(file).unwrap();
     let v = van();
     let mut runs = Vec::new();
-    let outcome = run_speed_search(&spec, file, &v, |s, course, t| {
+    let outcome = run_speed_search(&Manoeuvre::new(file, spec.clone()).unwrap(), &v, |s, r| {
+        let (course, t) = (r.course, r.telemetry);
         let m = compute(&v, &course, &t);
         let run = SpeedRun::new(s, &m, verdicts(&spec.criteria, &m));
         eprintln!(
@@ -1055,11 +1062,11 @@ fn sis_runs_both_directions_and_the_symmetric_van_gives_the_same_delta_0_3g() {
     let v = van();
     let file = Path::new("manoeuvres/sis.toml");
     let spec = ManoeuvreSpec::load(file).unwrap();
-    let (left, right) = ridelab::manoeuvre::sis_handwheel_at_0_3g_deg(&spec, file, &v).unwrap();
-    let right = right.expect("a ramp SIS is mirrored");
+    let sis = Manoeuvre::new(file, spec).unwrap();
+    let (left, right) = ridelab::verification::procedure::sis::handwheel_at_0_3g_both_ways(&sis, &v).unwrap();
     assert!(left > 0.0 && right < 0.0, "left {left}, right {right}");
     assert!((left + right).abs() < 1e-3 * left, "left {left} vs right {right} deg");
-    let mean = ridelab::manoeuvre::delta_0_3g_deg(Path::new("sis.toml"), file, &v).unwrap();
+    let mean = ridelab::verification::procedure::sis::delta_0_3g_deg(file, &v).unwrap();
     assert!((mean - 0.5 * (left - right)).abs() < 1e-12);
 }
 
@@ -1071,8 +1078,8 @@ fn fmvss126_measures_match_a_synthetic_run_worked_by_hand() {
     // completion + 1.00 s = 0.5 e^-2 = 0.067668, at + 1.75 s = 0.5 e^-3.5 = 0.015099; the CoG
     // moves y = 1.5 (t - 1)^2 to the left, so at 1.07 s after the beginning of steer it is
     // 1.5 * 1.07^2 = 1.71735 m over.
-    use ridelab::driver::{LateralPath, Path as RefPath};
-    use ridelab::manoeuvre::Course;
+    use ridelab::verification::manoeuvre::Course;
+    use ridelab::verification::manoeuvre::driver::{LateralPath, Path as RefPath};
     let p = 0.5;
     let yaw_rate = |t: f64| {
         if t < 1.0 {
@@ -1097,14 +1104,8 @@ fn fmvss126_measures_match_a_synthetic_run_worked_by_hand() {
             }
         })
         .collect();
-    let t = Telemetry {
-        states,
-        dt_s: 1e-3,
-        ending: "time limit".into(),
-        steer_window_s: Some((1.0, Some(3.0))),
-        amplitude_rad: Some(1.0),
-        ..Default::default()
-    };
+    let t =
+        Telemetry { states, steer_window_s: Some((1.0, Some(3.0))), amplitude_rad: Some(1.0), ..Telemetry::new(1e-3) };
     let course = Course {
         path: RefPath::Lateral(LateralPath { x0_m: 0.0, dx_m: 1.0, y_m: vec![0.0; 200] }),
         cones: vec![],
@@ -1126,8 +1127,8 @@ fn cone_hits_follow_the_body_footprint_placed_by_hand() {
     // -0.08515 m ahead of the CoG along the heading. With the van at (10, 5) heading 30 deg,
     // cones placed in body axes 5 mm inside or outside each edge, then turned into world axes by
     // hand, must be hit exactly when inside.
-    use ridelab::driver::{LateralPath, Path as RefPath};
-    use ridelab::manoeuvre::{Cone, ConeEdge, ConeStation, Course};
+    use ridelab::verification::manoeuvre::driver::{LateralPath, Path as RefPath};
+    use ridelab::verification::manoeuvre::{Cone, ConeEdge, ConeStation, Course};
     let v = van();
     let g = &v.spec.geometry;
     let centre = 0.5 * (g.cg_to_front_axle_m - g.cg_to_rear_axle_m);
@@ -1156,7 +1157,7 @@ fn cone_hits_follow_the_body_footprint_placed_by_hand() {
         roll_pitch_yaw_rad: [0.0, 0.0, yaw],
         ..Default::default()
     };
-    let t = Telemetry { states: vec![state; 8], dt_s: 1e-3, ending: "time limit".into(), ..Default::default() };
+    let t = Telemetry { states: vec![state; 8], ..Telemetry::new(1e-3) };
     let course = Course {
         path: RefPath::Lateral(LateralPath { x0_m: 0.0, dx_m: 1.0, y_m: vec![0.0; 50] }),
         cones: cones.clone(),
@@ -1176,7 +1177,7 @@ fn delta_0_3g_is_the_handwheel_at_the_centre_of_the_first_0_5_s_window_reaching_
     // k (t - 0.25), which reaches 0.3 g at t* = 0.3 g / k + 0.25; the handwheel at the window's
     // centre t* - 0.25 is c 0.3 g / k exactly (the mean of a linear signal is its centre value).
     let (k, c) = (0.5, 2f64.to_radians());
-    let g = ridelab::vehicle::GRAVITY_M_S2;
+    let g = ridelab::foundation::vehicle::GRAVITY_M_S2;
     let states = (0..20_000)
         .map(|i| {
             let t = i as f64 * 1e-3;
@@ -1188,8 +1189,8 @@ fn delta_0_3g_is_the_handwheel_at_the_centre_of_the_first_0_5_s_window_reaching_
             }
         })
         .collect();
-    let t = Telemetry { states, dt_s: 1e-3, ending: "time limit".into(), ..Default::default() };
-    let d = ridelab::metrics::handwheel_at_0_3g(&t).expect("0.3 g is reached");
+    let t = Telemetry { states, ..Telemetry::new(1e-3) };
+    let d = ridelab::verification::metrics::handwheel_at_0_3g(&t).expect("0.3 g is reached");
     let expected = (c * 0.3 * g / k).to_degrees();
     // One sample of the ramp is c dt = 0.002 deg.
     assert!((d - expected).abs() <= 2.0 * (c * 1e-3).to_degrees(), "{d} vs {expected} deg");

@@ -1,10 +1,11 @@
 //! SLSQP against the brute-force grid (seed Figs 16 and 24): the optimum is no worse than the best
 //! grid cell and lies within one cell of it, for the quarter and the half car.
 
-use ridelab::characteristic::Scales;
-use ridelab::lumped::Integrator;
-use ridelab::optimise::{Model, Objective, Problem, grid, optimise};
-use ridelab::vehicle::Vehicle;
+use ridelab::foundation::characteristic::Scales;
+use ridelab::foundation::vehicle::Vehicle;
+use ridelab::seed::lumped::Integrator;
+use ridelab::seed::objective::{Model, Objective, Problem};
+use ridelab::seed::optimise::{grid, optimise};
 use std::path::Path;
 
 fn check_against_grid(model: Model) {
@@ -75,7 +76,7 @@ fn travel_constraint_is_respected() {
     p.constraints.min_travel_to_bump_m = Some(0.065);
     let obj = Objective::new(&v, p).unwrap();
     let opt = optimise(&obj, 100, &|_| {}).unwrap();
-    let a = v.axle(ridelab::vehicle::AxlePosition::Front);
+    let a = v.axle(ridelab::foundation::vehicle::AxlePosition::Front);
     let load = a.corner_sprung_load_n();
     let travel = a.strut.with_scales(opt.best.scales).travel_to_bump_m(load);
     assert!(travel >= 0.065 - 1e-6, "travel to bump {travel}");
@@ -138,7 +139,7 @@ fn streamed_indices_equal_eqs_21_22_from_the_stored_histories() {
     // eqs 21-22) on the stored histories of the same run, transient dropped: I1 = RMS of the
     // Wk-weighted body acceleration (ISO 2631-1, weighted record then RMS), I2 = max - min tyre
     // load (mean of the wheels), I3 = RMS roll angle.
-    use ridelab::comfort::{Weighting, rms, weight_frequency_domain};
+    use ridelab::foundation::signal::iso2631::{Weighting, rms, weight_frequency_domain};
     let v = Vehicle::load(Path::new("vehicles/van.toml")).unwrap();
     for model in [Model::Quarter, Model::Half] {
         let p = Problem::default_for(model);

@@ -6,10 +6,10 @@
 mod common;
 
 use re_chunk::Chunk;
-use ridelab::manoeuvre::{ManoeuvreSpec, run};
-use ridelab::metrics::compute;
-use ridelab::recording::Recording;
-use ridelab::vehicle::Vehicle;
+use ridelab::foundation::vehicle::Vehicle;
+use ridelab::report::recording::Recording;
+use ridelab::verification::manoeuvre::{Manoeuvre, ManoeuvreSpec};
+use ridelab::verification::procedure::{RunResult, run_single};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
@@ -19,12 +19,11 @@ fn recording_decodes_and_holds_the_documented_entities() {
     let mut spec = ManoeuvreSpec::load(file).unwrap();
     spec.max_time_s = 1.0;
     let v = Vehicle::load(Path::new("vehicles/van.toml")).unwrap();
-    let (course, t) = run(&spec, file, &v).unwrap();
-    let m = compute(&v, &course, &t);
-    let road = spec.road_surface(1.56);
+    let m = Manoeuvre::new(file, spec).unwrap();
+    let result = RunResult::judge(&m, &v, run_single(&m, &v).unwrap());
     let path = std::env::temp_dir().join(format!("ridelab-rec-{}.rrd", std::process::id()));
     let rec = Recording::create(&path, "ridelab test").unwrap();
-    rec.log_run("default/ride", &v, &road, (&course, &t, &m), 10).unwrap();
+    rec.log_run("default/ride", &v, &result, 10).unwrap();
     rec.finish().unwrap();
 
     let reader = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
@@ -57,7 +56,7 @@ fn recording_decodes_and_holds_the_documented_entities() {
         assert!(entities.contains(e), "{e} missing; found {entities:?}");
     }
     // Every 1 kHz sample of the time series is there.
-    assert_eq!(rows, t.states.len());
+    assert_eq!(rows, result.run.telemetry.states.len());
 }
 
 // Recordings of `ridelab optimise` and `ridelab grid` (README "Recording layout").
@@ -413,15 +412,15 @@ fn check_many_runs_blueprint(stem: &str) {
 
 #[test]
 fn verify_recording_has_a_blueprint_overlaying_default_and_optimised() {
-    use ridelab::characteristic::Scales;
-    use ridelab::curves::{AxleCurves, CurvesFile};
+    use ridelab::foundation::characteristic::Scales;
+    use ridelab::foundation::curves::{AxleCurves, CurvesFile};
     let v = Vehicle::load(Path::new("vehicles/van.toml")).unwrap();
     let mut curves = CurvesFile { vehicle: "vehicles/van.toml".into(), ..Default::default() };
     curves.front = Some(AxleCurves::new("quarter", &v.spec.front, Scales { spring: 0.83, damper: 0.6 }, 2.0, 1.84));
     let files = [PathBuf::from("manoeuvres/fishhook.toml"), PathBuf::from("manoeuvres/step-steer.toml")];
-    let c = ridelab::verify::compare(&v, &curves, &files).unwrap();
+    let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files).unwrap();
     let d = scratch("verify-blueprint");
-    ridelab::verify::write_recording(&d, &v, &curves, &c).unwrap();
+    ridelab::report::verify::write_recording(&d, &v, &curves, &c).unwrap();
     let rec = decode_all(&d.join("recording.rrd"));
     assert_eq!(rec.activations.len(), 1);
     assert!(rec.activations[0].1 && !rec.activations[0].0 && rec.activations[0].2 <= 1);

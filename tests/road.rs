@@ -3,8 +3,8 @@
 //! interpolation, and the class table of ISO 8608.
 
 use rand::{RngExt, SeedableRng};
-use ridelab::road::*;
-use ridelab::signal::*;
+use ridelab::foundation::road::*;
+use ridelab::foundation::signal::*;
 use std::path::{Path, PathBuf};
 
 const L_M: f64 = 2000.0;
@@ -369,12 +369,12 @@ disturbances = [
   { type = "step", x_m = 200.0, height_m = -0.03, ramp_m = 0.0 },
 ]
 "#;
-    let spec: RoadSpec = ridelab::io::parse_toml(file, text).unwrap();
+    let spec: RoadSpec = ridelab::foundation::io::parse_toml(file, text).unwrap();
     assert_eq!(spec.n_min_cycle_per_m, 0.01);
     assert_eq!(spec.n_max_cycle_per_m, 10.0);
     assert_eq!(spec.disturbances[1].track(), Track::Both);
     spec.validate(file, "road").unwrap();
-    let iso: RoadSpec = ridelab::io::parse_toml(
+    let iso: RoadSpec = ridelab::foundation::io::parse_toml(
         file,
         "length_m = 100.0\ndx_m = 0.1\nseed = 1\nspectrum = { type = \"iso8608\", class = \"C\" }\n",
     )
@@ -384,7 +384,7 @@ disturbances = [
 
     let unknown =
         "length_m = 1.0\ndx_m = 0.1\nseed = 1\nspectrum = { type = \"robson\", c = 1.0, waviness = 2.5, w = 2 }\n";
-    assert!(ridelab::io::parse_toml::<RoadSpec>(file, unknown).is_err());
+    assert!(ridelab::foundation::io::parse_toml::<RoadSpec>(file, unknown).is_err());
 
     let bad = |f: fn(&mut RoadSpec), key: &str| {
         let mut s = spec.clone();

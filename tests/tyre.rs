@@ -2,7 +2,7 @@
 //! by hand from Pacejka's Table A3.1, CommonRoad's reduced lateral formula, the ISO 8855 sign
 //! rules, finite-difference slopes, the analytic first-order lag, and `.tir` round trips.
 
-use ridelab::tyre::*;
+use ridelab::verification::tyre::*;
 use std::f64::consts::FRAC_PI_2;
 use std::path::{Path, PathBuf};
 

@@ -1,9 +1,9 @@
 //! `ridelab comfort`: ISO 2631-1 metrics of a measured history.
 
 use ridelab::Result;
-use ridelab::comfort::{Weighting, assess};
-use ridelab::error::Error;
-use ridelab::io::Table;
+use ridelab::foundation::error::Error;
+use ridelab::foundation::io::Table;
+use ridelab::foundation::signal::iso2631::{Weighting, assess};
 use std::path::PathBuf;
 
 /// Arguments of `ridelab comfort`.

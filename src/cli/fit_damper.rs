@@ -1,8 +1,8 @@
 //! `ridelab fit-damper`: fit seed eq 16 to measured damper data.
 
 use ridelab::Result;
-use ridelab::characteristic::fit_exponential_damper;
-use ridelab::io::Table;
+use ridelab::foundation::characteristic::fit_exponential_damper;
+use ridelab::foundation::io::Table;
 use std::path::PathBuf;
 
 /// Arguments of `ridelab fit-damper`.
@@ -20,8 +20,8 @@ pub struct Args {
 
 #[derive(serde::Serialize)]
 struct FitFile<'a> {
-    damper: ridelab::characteristic::DamperSpec,
-    fit: &'a ridelab::characteristic::ExponentialFit,
+    damper: ridelab::foundation::characteristic::DamperSpec,
+    fit: &'a ridelab::foundation::characteristic::ExponentialFit,
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -33,7 +33,7 @@ pub fn run(a: Args) -> Result<()> {
         "# Seed eq 16, F(v) = A e^(-k v) + B e^(q v), fitted to {} by Levenberg-Marquardt.\n{body}",
         a.data.display()
     );
-    ridelab::io::write_text(&a.out, &text)?;
+    ridelab::foundation::io::write_text(&a.out, &text)?;
     if a.json {
         super::print_json(&serde_json::to_value(&fit).expect("fit serialises"));
     } else {

@@ -1,9 +1,9 @@
 //! `ridelab inspect`: statics, ride frequencies, roll stiffness and understeer of a vehicle.
 
 use ridelab::Result;
-use ridelab::curves::CurvesFile;
-use ridelab::sim::CORNERS;
-use ridelab::vehicle::Vehicle;
+use ridelab::foundation::curves::CurvesFile;
+use ridelab::foundation::vehicle::Vehicle;
+use ridelab::verification::sim::CORNERS;
 use std::path::PathBuf;
 
 /// Arguments of `ridelab inspect`.
@@ -25,7 +25,7 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(c) = &a.curves {
         vehicle = CurvesFile::load(c)?.apply(&vehicle);
     }
-    let r = ridelab::inspect::inspect(&vehicle)?;
+    let r = ridelab::verification::inspect::inspect(&vehicle)?;
     if a.json {
         super::print_json(&serde_json::to_value(&r).expect("inspection serialises"));
         return Ok(());
@@ -59,7 +59,7 @@ pub fn run(a: Args) -> Result<()> {
         println!(
             "  {:5.2} m/s  a_y {:5.3} g  yaw rate {:6.3} rad/s  roll {:5.2} deg",
             t.speed_m_s,
-            t.lateral_accel_m_s2 / ridelab::vehicle::GRAVITY_M_S2,
+            t.lateral_accel_m_s2 / ridelab::foundation::vehicle::GRAVITY_M_S2,
             t.yaw_rate_rad_s,
             t.roll_rad.to_degrees()
         );

@@ -10,9 +10,8 @@ mod run;
 mod verify;
 
 use clap::{Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
 use ridelab::Result;
-use std::io::IsTerminal;
+use ridelab::verification::procedure::compare::Comparison;
 
 /// Optimise nonlinear suspension characteristics on lumped quarter- and half-car models.
 #[derive(Debug, Parser)]
@@ -62,22 +61,23 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// A progress bar on a terminal; hidden (plain output) otherwise.
-pub fn progress_bar(len: u64, what: &str) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(len);
-    bar.set_style(
-        ProgressStyle::with_template("{prefix:>10} [{bar:40}] {pos}/{len} {msg}")
-            .expect("static template")
-            .progress_chars("=> "),
-    );
-    bar.set_prefix(what.to_string());
-    bar
-}
-
 /// Prints `value` as pretty JSON on stdout.
 pub fn print_json(value: &serde_json::Value) {
     println!("{}", serde_json::to_string_pretty(value).expect("JSON values always serialise"));
+}
+
+/// Prints the headline comparison of each manoeuvre (`verify`, the end of `study`).
+pub fn print_comparisons(comparisons: &[Comparison]) {
+    for c in comparisons {
+        let (d, o) = (&c.default.metrics, &c.optimised.metrics);
+        println!("{}:", c.name());
+        println!("  max |roll|        {:8.3} -> {:8.3} deg", d.max_abs_roll_deg, o.max_abs_roll_deg);
+        println!("  max |roll rate|   {:8.3} -> {:8.3} deg/s", d.max_abs_roll_rate_deg_s, o.max_abs_roll_rate_deg_s);
+        println!("  peak yaw rate     {:8.3} -> {:8.3} deg/s", d.peak_yaw_rate_deg_s, o.peak_yaw_rate_deg_s);
+        println!(
+            "  seat a_w (Wk)     {:8.3} -> {:8.3} m/s^2",
+            d.body_accel_wk_rms_m_s2[4], o.body_accel_wk_rms_m_s2[4]
+        );
+        println!("  cone hits         {:8} -> {:8}", d.cone_hits.len(), o.cone_hits.len());
+    }
 }

@@ -1,14 +1,13 @@
 //! `ridelab optimise`, `ridelab grid` and `ridelab study`.
 
 use ridelab::Result;
-use ridelab::curves::CurvesFile;
-use ridelab::error::Error;
-use ridelab::lumped::Integrator;
-use ridelab::optimise::{Model, Objective, Optimum, Problem, grid, optimise};
-use ridelab::recording::write_history_recording;
-use ridelab::road::{RoadClass, Spectrum};
-use ridelab::study::{axle_curves, describe, write_grid, write_optimisation};
-use ridelab::vehicle::{AxlePosition, Vehicle};
+use ridelab::foundation::error::Error;
+use ridelab::foundation::progress::Progress;
+use ridelab::foundation::road::{RoadClass, Spectrum};
+use ridelab::foundation::vehicle::AxlePosition;
+use ridelab::report::study::{describe, optimum_json};
+use ridelab::seed::lumped::Integrator;
+use ridelab::seed::objective::{Model, Problem};
 use std::path::{Path, PathBuf};
 
 /// Options shared by `optimise`, `grid` and `study` (defaults: see `Problem::default_for`).
@@ -245,54 +244,31 @@ impl From<AxleArg> for AxlePosition {
     }
 }
 
-fn run_slsqp(objective: &Objective, max_iterations: usize, label: &str) -> Result<Optimum> {
-    let bar = super::progress_bar(max_iterations as u64, label);
-    let opt = optimise(objective, max_iterations, &|row| {
-        bar.set_position(row.iteration as u64);
-        bar.set_message(format!("I = {:.5}", row.eval.objective));
-    })?;
-    bar.finish_and_clear();
-    Ok(opt)
-}
-
-fn run_map(objective: &Objective, n: usize, label: &str) -> Result<ridelab::optimise::GridMap> {
-    let bar = super::progress_bar((n * n) as u64, label);
-    let map = grid(objective, n, &|| bar.inc(1))?;
-    bar.finish_and_clear();
-    Ok(map)
-}
-
-fn optimum_json(o: &Optimum) -> serde_json::Value {
-    serde_json::json!({
-        "objective_initial": o.initial.objective,
-        "objective_final": o.best.objective,
-        "scales": o.best.scales,
-        "indices": o.best.indices,
-        "indices_initial": o.initial.indices,
-        "iterations": o.iterations,
-        "evaluations": o.evaluations,
-        "status": o.status,
-    })
+/// Progress bars on a terminal unless `--json`.
+fn progress(json: bool) -> Progress {
+    if json { Progress::hidden() } else { Progress::on_terminal() }
 }
 
 pub fn run_optimise(a: OptimiseArgs) -> Result<()> {
     let model: Model = a.model.into();
     let problem = a.problem.problem(model, a.axle.map(Into::into))?;
-    let vehicle = Vehicle::load(&a.problem.vehicle)?;
-    let objective = Objective::new(&vehicle, problem)?;
-    let opt = run_slsqp(&objective, a.max_iterations, "SLSQP")?;
-    write_optimisation(&a.out, &vehicle, &objective, &opt)?;
-    if !a.no_recording {
-        write_history_recording(&a.out.join("recording.rrd"), "ridelab optimise", model, Some(&opt), None)?;
-    }
+    let o = ridelab::pipeline::optimise::optimise(
+        &a.problem.vehicle,
+        problem,
+        a.max_iterations,
+        &a.out,
+        !a.no_recording,
+        &progress(a.json),
+    )?;
+    let opt = &o.optimum;
     if a.json {
-        super::print_json(&optimum_json(&opt));
+        super::print_json(&optimum_json(opt));
     } else {
         println!(
             "{} car, {} axle of {}: SLSQP {} after {} iterations, {} evaluations",
             model.name(),
-            objective.problem.axle.name(),
-            vehicle.path.display(),
+            o.objective.problem.axle.name(),
+            o.vehicle.path.display(),
             opt.status,
             opt.iterations,
             opt.evaluations
@@ -307,13 +283,14 @@ pub fn run_optimise(a: OptimiseArgs) -> Result<()> {
 pub fn run_grid(a: GridArgs) -> Result<()> {
     let model: Model = a.model.into();
     let problem = a.problem.problem(model, a.axle.map(Into::into))?;
-    let vehicle = Vehicle::load(&a.problem.vehicle)?;
-    let objective = Objective::new(&vehicle, problem)?;
-    let map = run_map(&objective, a.n, "grid")?;
-    write_grid(&a.out, &map, None)?;
-    if !a.no_recording {
-        write_history_recording(&a.out.join("recording.rrd"), "ridelab grid", model, None, Some(&map))?;
-    }
+    let (objective, map) = ridelab::pipeline::optimise::grid(
+        &a.problem.vehicle,
+        problem,
+        a.n,
+        &a.out,
+        !a.no_recording,
+        &progress(a.json),
+    )?;
     if a.json {
         super::print_json(&serde_json::json!({
             "n": a.n,
@@ -328,78 +305,34 @@ pub fn run_grid(a: GridArgs) -> Result<()> {
 }
 
 pub fn run_study(a: StudyArgs) -> Result<()> {
-    let vehicle = Vehicle::load(&a.problem.vehicle)?;
-    let mut curves = CurvesFile { vehicle: vehicle.path.display().to_string(), ..Default::default() };
-    let mut summary = serde_json::Map::new();
-    for model in [Model::Quarter, Model::Half] {
-        let problem = a.problem.problem(model, None)?;
-        let axle = problem.axle;
-        let dir = a.out.join(axle.name());
-        let objective = Objective::new(&vehicle, problem)?;
-        let opt = run_slsqp(&objective, 100, &format!("{} SLSQP", axle.name()))?;
-        let map = run_map(&objective, a.n, &format!("{} grid", axle.name()))?;
-        write_optimisation(&dir, &vehicle, &objective, &opt)?;
-        write_grid(&dir, &map, Some(&opt))?;
-        write_history_recording(&dir.join("recording.rrd"), "ridelab study", model, Some(&opt), Some(&map))?;
-        curves.set(axle, axle_curves(&vehicle, &objective, &opt));
-        let step_s = (objective.problem.spring_bounds.1 - objective.problem.spring_bounds.0) / (a.n - 1) as f64;
-        let step_d = (objective.problem.damper_bounds.1 - objective.problem.damper_bounds.0) / (a.n - 1) as f64;
-        let within_cell = (opt.best.scales.spring - map.best.scales.spring).abs() <= step_s * 1.0001
-            && (opt.best.scales.damper - map.best.scales.damper).abs() <= step_d * 1.0001;
-        let mut j = optimum_json(&opt);
-        j["grid_best"] = serde_json::json!({ "scales": map.best.scales, "objective": map.best.objective });
-        j["agrees_with_grid"] =
-            serde_json::json!(within_cell && opt.best.objective <= map.best.objective * (1.0 + 1e-3));
-        if !a.json {
-            println!(
-                "{} axle ({} car), SLSQP {} in {} iterations / {} evaluations",
-                axle.name(),
-                model.name(),
-                opt.status,
-                opt.iterations,
-                opt.evaluations
-            );
-            println!("  base       {}", describe(model, &opt.initial));
-            println!("  optimised  {}", describe(model, &opt.best));
-            println!("  grid best  {}  ({} x {})", describe(model, &map.best), a.n, a.n);
-            println!(
-                "  SLSQP {} the grid's best cell",
-                if j["agrees_with_grid"] == true { "agrees with" } else { "DISAGREES with" }
-            );
-        }
-        summary.insert(axle.name().to_string(), j);
-    }
-    let curves_path = a.out.join("optimised.toml");
-    curves.save(&curves_path)?;
-    // Verification in the full vehicle (seed section 5.3), when the vehicle file describes one.
-    if vehicle.spec.full_vehicle.is_some() {
-        let comparisons = super::verify::compare_and_write(
-            &a.out.join("verify"),
-            (&a.problem.vehicle, &vehicle),
-            (&curves_path, &curves),
-            &super::verify::default_manoeuvres(),
-        )?;
-        if !a.json {
-            super::verify::print_summary(&comparisons);
-            println!("wrote {}", a.out.join("verify/report.md").display());
-        }
-        let mut v = serde_json::Map::new();
-        for c in &comparisons {
-            v.insert(
-                c.file.display().to_string(),
-                serde_json::json!({ "default": c.default.2.headline(), "optimised": c.optimised.2.headline() }),
-            );
-        }
-        summary.insert("verification".to_string(), serde_json::Value::Object(v));
-    }
-    ridelab::io::write_text(
-        &a.out.join("summary.json"),
-        &serde_json::to_string_pretty(&serde_json::Value::Object(summary.clone())).expect("JSON"),
-    )?;
+    let problems = [a.problem.problem(Model::Quarter, None)?, a.problem.problem(Model::Half, None)?];
+    let r = ridelab::pipeline::study::study(&a.problem.vehicle, problems, a.n, &a.out, &progress(a.json))?;
     if a.json {
-        super::print_json(&serde_json::Value::Object(summary));
-    } else {
-        println!("wrote {} and {}", a.out.join("optimised.toml").display(), a.out.join("summary.json").display());
+        super::print_json(&r.summary);
+        return Ok(());
     }
+    for axle in &r.study.axles {
+        let (model, opt, map) = (axle.model(), &axle.optimum, &axle.grid);
+        println!(
+            "{} axle ({} car), SLSQP {} in {} iterations / {} evaluations",
+            axle.axle().name(),
+            model.name(),
+            opt.status,
+            opt.iterations,
+            opt.evaluations
+        );
+        println!("  base       {}", describe(model, &opt.initial));
+        println!("  optimised  {}", describe(model, &opt.best));
+        println!("  grid best  {}  ({} x {})", describe(model, &map.best), a.n, a.n);
+        println!(
+            "  SLSQP {} the grid's best cell",
+            if axle.agrees_with_grid { "agrees with" } else { "DISAGREES with" }
+        );
+    }
+    if let Some(comparisons) = &r.comparisons {
+        super::print_comparisons(comparisons);
+        println!("wrote {}", a.out.join("verify/report.md").display());
+    }
+    println!("wrote {} and {}", a.out.join("optimised.toml").display(), a.out.join("summary.json").display());
     Ok(())
 }

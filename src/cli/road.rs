@@ -1,8 +1,8 @@
 //! `ridelab road`: synthesise a road profile.
 
 use ridelab::Result;
-use ridelab::error::Error;
-use ridelab::road::{Profile, RoadClass, RoadSpec, Spectrum, Track};
+use ridelab::foundation::error::Error;
+use ridelab::foundation::road::{Profile, RoadClass, RoadSpec, Spectrum, Track};
 use std::path::PathBuf;
 
 /// Arguments of `ridelab road`.
@@ -60,7 +60,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     spec.validate(std::path::Path::new("command line"), "road")?;
     let profile = Profile::synthesize(&spec);
-    ridelab::io::write_text(&a.out, &profile.to_csv())?;
+    ridelab::foundation::io::write_text(&a.out, &profile.to_csv())?;
     let gd = profile.estimate_gd_n0_m3();
     let class = profile.classify();
     let (rl, rr) = (profile.rms_m(Track::Left), profile.rms_m(Track::Right));

@@ -3,8 +3,18 @@
 
 #![allow(dead_code)]
 
+use ridelab::foundation::vehicle::Vehicle;
+use ridelab::verification::manoeuvre::{Course, Manoeuvre, ManoeuvreSpec, Telemetry};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+/// One run of `spec` (read from, or standing for, `file`) with `v`, through the library's plan
+/// and single-run procedure: its course and telemetry. Tests edit a loaded spec and run it.
+pub fn run(spec: &ManoeuvreSpec, file: &Path, v: &Vehicle) -> ridelab::Result<(Course, Telemetry)> {
+    let m = Manoeuvre::new(file, spec.clone())?;
+    let r = ridelab::verification::procedure::run_single(&m, v)?;
+    Ok((r.course, r.telemetry))
+}
 
 /// Runs the `ridelab` binary with `args`.
 pub fn ridelab(args: &[&str]) -> Output {

@@ -1,0 +1,141 @@
+//! The optimised-characteristics file (`optimised.toml`) written by `ridelab optimise` and
+//! `ridelab study`, read back by the full-vehicle runs: per axle, the two scaling coefficients
+//! (eq 15) and the resulting curves in the vehicle-file format.
+
+use crate::foundation::characteristic::{DamperSpec, Scales, SpringSpec};
+use crate::foundation::error::{Error, Result, check_range};
+use crate::foundation::vehicle::{AxlePosition, AxleSpec, Vehicle};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+impl SpringSpec {
+    /// The spring with its force scaled by `c` (eq 15), written exactly.
+    pub fn scaled(&self, c: f64) -> SpringSpec {
+        match self {
+            SpringSpec::Linear { rate_n_per_m } => SpringSpec::Linear { rate_n_per_m: c * rate_n_per_m },
+            SpringSpec::Table { compression_m, force_n } => SpringSpec::Table {
+                compression_m: compression_m.clone(),
+                force_n: force_n.iter().map(|f| c * f).collect(),
+            },
+        }
+    }
+}
+
+impl DamperSpec {
+    /// The damper with its force scaled by `c` (eq 15), written exactly.
+    pub fn scaled(&self, c: f64) -> DamperSpec {
+        match self {
+            DamperSpec::Linear { coefficient_n_s_per_m } => {
+                DamperSpec::Linear { coefficient_n_s_per_m: c * coefficient_n_s_per_m }
+            }
+            DamperSpec::Exponential { a_n, k_s_per_m, b_n, q_s_per_m } => {
+                DamperSpec::Exponential { a_n: c * a_n, k_s_per_m: *k_s_per_m, b_n: c * b_n, q_s_per_m: *q_s_per_m }
+            }
+            DamperSpec::Table { velocity_m_s, force_n } => DamperSpec::Table {
+                velocity_m_s: velocity_m_s.clone(),
+                force_n: force_n.iter().map(|f| c * f).collect(),
+            },
+        }
+    }
+}
+
+/// Optimised curves of one axle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxleCurves {
+    /// Lumped model that chose them (`quarter` or `half`).
+    pub model: String,
+    /// Spring scale C_k.
+    pub spring_scale: f64,
+    /// Damper scale C_c.
+    pub damper_scale: f64,
+    /// Objective of the base design.
+    pub objective_initial: f64,
+    /// Objective of the optimised design.
+    pub objective_final: f64,
+    /// The scaled spring (informative: the scales are what is applied).
+    pub spring: SpringSpec,
+    /// The scaled damper (informative).
+    pub damper: DamperSpec,
+}
+
+impl AxleCurves {
+    /// The curves of `axle` scaled by `scales`.
+    pub fn new(model: &str, axle: &AxleSpec, scales: Scales, objective_initial: f64, objective_final: f64) -> Self {
+        AxleCurves {
+            model: model.to_string(),
+            spring_scale: scales.spring,
+            damper_scale: scales.damper,
+            objective_initial,
+            objective_final,
+            spring: axle.spring.scaled(scales.spring),
+            damper: axle.damper.scaled(scales.damper),
+        }
+    }
+
+    /// The scales.
+    pub fn scales(&self) -> Scales {
+        Scales { spring: self.spring_scale, damper: self.damper_scale }
+    }
+}
+
+/// An `optimised.toml` file.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurvesFile {
+    /// Vehicle file the base curves came from.
+    pub vehicle: String,
+    /// Front axle, if optimised.
+    pub front: Option<AxleCurves>,
+    /// Rear axle, if optimised.
+    pub rear: Option<AxleCurves>,
+}
+
+impl CurvesFile {
+    /// Reads and checks a curves file.
+    pub fn load(path: &Path) -> Result<CurvesFile> {
+        let f: CurvesFile = crate::foundation::io::read_toml(path)?;
+        for (name, axle) in [("front", &f.front), ("rear", &f.rear)] {
+            if let Some(a) = axle {
+                check_range(path, &format!("{name}.spring_scale"), a.spring_scale, 1e-3, 100.0)?;
+                check_range(path, &format!("{name}.damper_scale"), a.damper_scale, 1e-3, 100.0)?;
+            }
+        }
+        if f.front.is_none() && f.rear.is_none() {
+            return Err(Error::input(path, "front", "the file holds neither [front] nor [rear] curves"));
+        }
+        Ok(f)
+    }
+
+    /// Writes the file.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        let body = toml::to_string(self).map_err(|e| Error::input(path, "document", e))?;
+        let text = format!(
+            "# Optimised suspension characteristics written by ridelab {}.\n\
+             # The scales (seed eq 15) are applied to the vehicle's base curves; the curves below\n\
+             # are those base curves already scaled, for reference and plotting.\n{body}",
+            env!("CARGO_PKG_VERSION")
+        );
+        crate::foundation::io::write_text(path, &text)
+    }
+
+    /// Sets one axle.
+    pub fn set(&mut self, position: AxlePosition, curves: AxleCurves) {
+        match position {
+            AxlePosition::Front => self.front = Some(curves),
+            AxlePosition::Rear => self.rear = Some(curves),
+        }
+    }
+
+    /// `vehicle` with the scales of every axle in this file applied.
+    pub fn apply(&self, vehicle: &Vehicle) -> Vehicle {
+        let mut v = vehicle.clone();
+        if let Some(f) = &self.front {
+            v = v.with_scales(AxlePosition::Front, f.scales());
+        }
+        if let Some(r) = &self.rear {
+            v = v.with_scales(AxlePosition::Rear, r.scales());
+        }
+        v
+    }
+}

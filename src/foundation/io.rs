@@ -1,0 +1,157 @@
+//! File formats at the edges: numeric CSV tables and TOML documents, with errors that name the
+//! file, the key or column, and the reason.
+
+use crate::foundation::error::{Error, Result};
+use serde::de::DeserializeOwned;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Reads a whole file into a string.
+pub fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::read(path, e))
+}
+
+/// Writes a whole file, creating parent directories.
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| Error::write(dir, e))?;
+    }
+    std::fs::write(path, text).map_err(|e| Error::write(path, e))
+}
+
+/// Parses TOML text into `T`; an error names the dotted key path (`front.spring.rate_n_per_m`)
+/// and the line.
+pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
+    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(path, text, "document", &e))?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let key = e.path().to_string();
+        let inner = e.into_inner();
+        toml_error(path, text, if key == "." { "document" } else { &key }, &inner)
+    })
+}
+
+/// Reads and parses a TOML file.
+pub fn read_toml<T: DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = read_text(path)?;
+    parse_toml(path, &text)
+}
+
+fn toml_error(path: &Path, text: &str, key: &str, e: &toml::de::Error) -> Error {
+    let line = e
+        .span()
+        .map(|s| text[..s.start.min(text.len())].lines().count().max(1))
+        .map(|l| format!(" (line {l})"))
+        .unwrap_or_default();
+    Error::input(path, key, format!("{}{line}", e.message()))
+}
+
+/// A numeric CSV table: a header row of column names and rows of finite numbers.
+#[derive(Debug, Clone)]
+pub struct Table {
+    /// Column names from the header row.
+    pub names: Vec<String>,
+    /// Columns, each as long as the table.
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl Table {
+    /// Reads `path`, requiring exactly the columns `expected` (in that order). Blank lines and
+    /// lines starting with `#` are skipped. Every value must parse as a finite number.
+    pub fn read(path: &Path, expected: &[&str]) -> Result<Table> {
+        let text = read_text(path)?;
+        Table::parse(path, &text, expected)
+    }
+
+    /// Parses CSV text; see [`Table::read`].
+    pub fn parse(path: &Path, text: &str, expected: &[&str]) -> Result<Table> {
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| (i + 1, l.trim()))
+            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+        let (_, header) = lines.next().ok_or_else(|| Error::input(path, "header", "file is empty"))?;
+        let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+        if names != expected {
+            return Err(Error::input(
+                path,
+                "header",
+                format!("expected columns `{}`, found `{}`", expected.join(","), names.join(",")),
+            ));
+        }
+        let mut columns = vec![Vec::new(); names.len()];
+        for (line_no, line) in lines {
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            if cells.len() != names.len() {
+                return Err(Error::input(
+                    path,
+                    format!("line {line_no}"),
+                    format!("expected {} values, found {}", names.len(), cells.len()),
+                ));
+            }
+            for ((col, cell), name) in columns.iter_mut().zip(&cells).zip(&names) {
+                let v: f64 = cell.parse().map_err(|_| {
+                    Error::input(path, format!("line {line_no}: {name}"), format!("`{cell}` is not a number"))
+                })?;
+                if !v.is_finite() {
+                    return Err(Error::input(
+                        path,
+                        format!("line {line_no}: {name}"),
+                        format!("value must be finite, got {cell}"),
+                    ));
+                }
+                col.push(v);
+            }
+        }
+        if columns[0].is_empty() {
+            return Err(Error::input(path, "rows", "table has a header but no data rows"));
+        }
+        Ok(Table { names, columns })
+    }
+
+    /// The column called `name`.
+    pub fn column(&self, name: &str) -> &[f64] {
+        let i = self.names.iter().position(|n| n == name).expect("column checked on read");
+        &self.columns[i]
+    }
+
+    /// Checks that column `name` is uniformly spaced and increasing; returns the spacing.
+    pub fn uniform_step(&self, path: &Path, name: &str) -> Result<f64> {
+        let x = self.column(name);
+        if x.len() < 2 {
+            return Err(Error::input(path, name, "need at least two rows"));
+        }
+        let step = (x[x.len() - 1] - x[0]) / (x.len() - 1) as f64;
+        if step <= 0.0 {
+            return Err(Error::input(path, name, "must increase down the file"));
+        }
+        for (i, w) in x.windows(2).enumerate() {
+            let d = w[1] - w[0];
+            if (d - step).abs() > 1e-6 * step.max(1e-12) + 1e-9 * w[1].abs() {
+                return Err(Error::input(
+                    path,
+                    format!("{name} (row {})", i + 2),
+                    format!("sampling is not uniform: step {d} differs from mean step {step}"),
+                ));
+            }
+        }
+        Ok(step)
+    }
+}
+
+/// Formats rows of numbers as CSV with a header. Numbers use Rust's shortest round-trip form, so
+/// the same values always give the same bytes.
+pub fn csv_string(header: &[&str], columns: &[&[f64]]) -> String {
+    let mut s = header.join(",");
+    s.push('\n');
+    let n = columns.first().map_or(0, |c| c.len());
+    for i in 0..n {
+        for (j, c) in columns.iter().enumerate() {
+            if j > 0 {
+                s.push(',');
+            }
+            let _ = write!(s, "{}", c[i]);
+        }
+        s.push('\n');
+    }
+    s
+}

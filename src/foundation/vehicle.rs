@@ -1,0 +1,440 @@
+//! The vehicle file (`vehicles/*.toml`): masses, geometry, inertias, tyres and the base
+//! suspension characteristics of each axle, validated on load.
+//!
+//! Springs and dampers are given at the wheel (motion ratio 1). Stop clearances are measured from
+//! the design ride position: the static compression of the base spring under the corner's share
+//! of the sprung weight.
+
+use crate::foundation::characteristic::{DamperSpec, Scales, SpringSpec, StopSpec, Strut, StrutSpec};
+use crate::foundation::error::{Error, Result, check_positive, check_range};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Standard acceleration of gravity (m/s^2), ISO 80000-3.
+pub const GRAVITY_M_S2: f64 = 9.80665;
+
+/// Masses (kg).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassSpec {
+    /// Whole vehicle (kg); must equal sprung + unsprung within 1 %.
+    pub total_kg: f64,
+    /// Sprung mass (kg).
+    pub sprung_kg: f64,
+    /// Unsprung mass of the front axle, both corners (kg).
+    pub unsprung_front_axle_kg: f64,
+    /// Unsprung mass of the rear axle, both corners (kg).
+    pub unsprung_rear_axle_kg: f64,
+}
+
+/// Geometry (m).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometrySpec {
+    /// Sprung centre of gravity to front axle, a (m).
+    pub cg_to_front_axle_m: f64,
+    /// Sprung centre of gravity to rear axle, b (m).
+    pub cg_to_rear_axle_m: f64,
+    /// Sprung centre of gravity height above ground (m).
+    pub sprung_cg_height_m: f64,
+    /// Front track (m).
+    pub track_front_m: f64,
+    /// Rear track (m).
+    pub track_rear_m: f64,
+    /// Overall length (m).
+    pub length_m: f64,
+    /// Overall width (m).
+    pub width_m: f64,
+}
+
+/// Inertias (kg m^2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InertiaSpec {
+    /// Sprung mass roll inertia about its centre of gravity, Ixx (kg m^2).
+    pub sprung_roll_kg_m2: f64,
+    /// Sprung mass pitch inertia, Iyy (kg m^2).
+    pub sprung_pitch_kg_m2: f64,
+    /// Sprung mass yaw inertia, Izz (kg m^2).
+    pub sprung_yaw_kg_m2: f64,
+    /// Product of inertia Ixz (kg m^2).
+    #[serde(default)]
+    pub sprung_xz_kg_m2: f64,
+    /// Front unsprung roll inertia (kg m^2).
+    pub unsprung_roll_front_kg_m2: f64,
+    /// Rear axle roll inertia, I_uxx (kg m^2).
+    pub unsprung_roll_rear_kg_m2: f64,
+}
+
+/// Tyre properties used by the ride models.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TyreSpec {
+    /// Vertical stiffness k_u (N/m).
+    pub vertical_stiffness_n_per_m: f64,
+    /// Vertical damping b_u (N s/m).
+    pub vertical_damping_n_s_per_m: f64,
+    /// Rolling radius (m).
+    pub rolling_radius_m: f64,
+    /// Wheel spin inertia (kg m^2).
+    pub spin_inertia_kg_m2: f64,
+}
+
+/// Kind of suspension on an axle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SuspensionKind {
+    /// Independent corners (quarter-car model).
+    Independent,
+    /// Solid (beam) axle (half-car model with axle roll).
+    SolidAxle,
+}
+
+/// Antiroll bar: either its roll stiffness directly, or from eq 8, `K = G J / L_b`
+/// (bar torsional stiffness taken as the axle roll stiffness, lever ratio 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct AntiRollBarSpec {
+    /// Roll stiffness (N m/rad of roll between body and axle).
+    pub roll_stiffness_n_m_per_rad: Option<f64>,
+    /// Shear modulus G (Pa).
+    pub shear_modulus_pa: Option<f64>,
+    /// Polar second moment of area J (m^4).
+    pub polar_moment_m4: Option<f64>,
+    /// Twisted length L_b (m).
+    pub length_m: Option<f64>,
+}
+
+/// One axle's suspension.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxleSpec {
+    /// Independent or solid axle.
+    pub suspension: SuspensionKind,
+    /// Spring (per side, at the wheel).
+    pub spring: SpringSpec,
+    /// Damper (per side, at the wheel).
+    pub damper: DamperSpec,
+    /// Bump stop (per side).
+    pub bump_stop: Option<StopSpec>,
+    /// Rebound stop (per side).
+    pub rebound_stop: Option<StopSpec>,
+    /// Antiroll bar; absent means none.
+    pub antiroll_bar: Option<AntiRollBarSpec>,
+    /// Lateral spacing of the left and right springs and dampers (m); defaults to the track.
+    pub spring_track_m: Option<f64>,
+}
+
+/// A vehicle file as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// Display name.
+    pub name: String,
+    /// Where the numbers come from.
+    #[serde(default)]
+    pub source: String,
+    /// Masses.
+    pub mass: MassSpec,
+    /// Geometry.
+    pub geometry: GeometrySpec,
+    /// Inertias.
+    pub inertia: InertiaSpec,
+    /// Tyres.
+    pub tyre: TyreSpec,
+    /// Front axle.
+    pub front: AxleSpec,
+    /// Rear axle.
+    pub rear: AxleSpec,
+    /// What the full-vehicle model needs beyond the lumped models; absent for a lumped-only file.
+    pub full_vehicle: Option<FullVehicleSpec>,
+}
+
+/// Full-vehicle data: the rigid-body structure (URDF), the tyre property file, suspension
+/// geometry, steering, driveline, brakes and aerodynamics. Paths are relative to the vehicle file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FullVehicleSpec {
+    /// URDF file of the rigid-body structure.
+    pub urdf: PathBuf,
+    /// Magic Formula tyre property file (`.tir`, PAC2002), used on all four wheels.
+    pub tyre_file: PathBuf,
+    /// Front roll-centre height above the road (m); sets the inclination of the front
+    /// suspension axes (checked against the URDF).
+    pub front_roll_centre_height_m: f64,
+    /// Handwheel angle / mean road-wheel angle.
+    pub steering_ratio: f64,
+    /// Largest handwheel rate (deg/s).
+    pub max_handwheel_rate_deg_s: f64,
+    /// Largest road-wheel angle (rad).
+    pub max_road_wheel_angle_rad: f64,
+    /// Share of Ackermann geometry in the left/right steer split (0 parallel, 1 full Ackermann).
+    pub ackermann_fraction: f64,
+    /// Share of brake torque on the front axle.
+    pub brake_front_share: f64,
+    /// Largest total brake torque at the wheels (N m).
+    pub max_brake_torque_n_m: f64,
+    /// Largest total drive torque at the rear wheels (N m), through an open differential.
+    pub max_drive_torque_n_m: f64,
+    /// Largest drive power at the wheels (W).
+    pub max_drive_power_w: f64,
+    /// Rolling-resistance coefficient (rolling-resistance force / vertical load).
+    pub rolling_resistance_coefficient: f64,
+    /// Drag coefficient times frontal area, C_d A (m^2).
+    pub drag_area_m2: f64,
+    /// Air density (kg/m^3).
+    pub air_density_kg_m3: f64,
+}
+
+/// Which axle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AxlePosition {
+    /// Front axle.
+    Front,
+    /// Rear axle.
+    Rear,
+}
+
+impl AxlePosition {
+    /// `front` or `rear`.
+    pub fn name(self) -> &'static str {
+        match self {
+            AxlePosition::Front => "front",
+            AxlePosition::Rear => "rear",
+        }
+    }
+}
+
+/// A validated axle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axle {
+    /// Independent or solid.
+    pub kind: SuspensionKind,
+    /// Strut per side (left = right), base curves.
+    pub strut: Strut,
+    /// Antiroll bar roll stiffness (N m/rad), 0 when absent.
+    pub antiroll_n_m_per_rad: f64,
+    /// Wheel track (m).
+    pub track_m: f64,
+    /// Spring and damper spacing (m).
+    pub spring_track_m: f64,
+    /// Sprung mass carried by this axle (kg), from the CoG position.
+    pub sprung_mass_kg: f64,
+    /// Unsprung mass of the axle (kg).
+    pub unsprung_mass_kg: f64,
+    /// Unsprung roll inertia (kg m^2).
+    pub unsprung_roll_kg_m2: f64,
+}
+
+impl Axle {
+    /// Static load on one strut (N): half the axle's sprung weight.
+    pub fn corner_sprung_load_n(&self) -> f64 {
+        0.5 * self.sprung_mass_kg * GRAVITY_M_S2
+    }
+}
+
+/// A validated vehicle with derived quantities, SI throughout.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// The spec as read.
+    pub spec: VehicleSpec,
+    /// Front axle.
+    pub front: Axle,
+    /// Rear axle.
+    pub rear: Axle,
+}
+
+impl Vehicle {
+    /// Reads and validates a vehicle file.
+    pub fn load(path: &Path) -> Result<Vehicle> {
+        let spec: VehicleSpec = crate::foundation::io::read_toml(path)?;
+        Vehicle::from_spec(path, spec)
+    }
+
+    /// Validates a spec; `path` names it in errors.
+    pub fn from_spec(path: &Path, spec: VehicleSpec) -> Result<Vehicle> {
+        let f = path;
+        let m = &spec.mass;
+        check_positive(f, "mass.total_kg", m.total_kg)?;
+        check_positive(f, "mass.sprung_kg", m.sprung_kg)?;
+        check_positive(f, "mass.unsprung_front_axle_kg", m.unsprung_front_axle_kg)?;
+        check_positive(f, "mass.unsprung_rear_axle_kg", m.unsprung_rear_axle_kg)?;
+        let sum = m.sprung_kg + m.unsprung_front_axle_kg + m.unsprung_rear_axle_kg;
+        if (sum - m.total_kg).abs() > 0.01 * m.total_kg {
+            return Err(Error::input(
+                f,
+                "mass.total_kg",
+                format!("{} kg disagrees with sprung + unsprung = {sum} kg by more than 1 %", m.total_kg),
+            ));
+        }
+        let g = &spec.geometry;
+        check_range(f, "geometry.cg_to_front_axle_m", g.cg_to_front_axle_m, 0.05, 10.0)?;
+        check_range(f, "geometry.cg_to_rear_axle_m", g.cg_to_rear_axle_m, 0.05, 10.0)?;
+        check_range(f, "geometry.sprung_cg_height_m", g.sprung_cg_height_m, 0.05, 5.0)?;
+        check_range(f, "geometry.track_front_m", g.track_front_m, 0.3, 5.0)?;
+        check_range(f, "geometry.track_rear_m", g.track_rear_m, 0.3, 5.0)?;
+        check_range(f, "geometry.length_m", g.length_m, 0.5, 30.0)?;
+        check_range(f, "geometry.width_m", g.width_m, 0.3, 5.0)?;
+        let i = &spec.inertia;
+        check_positive(f, "inertia.sprung_roll_kg_m2", i.sprung_roll_kg_m2)?;
+        check_positive(f, "inertia.sprung_pitch_kg_m2", i.sprung_pitch_kg_m2)?;
+        check_positive(f, "inertia.sprung_yaw_kg_m2", i.sprung_yaw_kg_m2)?;
+        if !i.sprung_xz_kg_m2.is_finite() {
+            return Err(Error::input(f, "inertia.sprung_xz_kg_m2", "must be finite"));
+        }
+        check_positive(f, "inertia.unsprung_roll_front_kg_m2", i.unsprung_roll_front_kg_m2)?;
+        check_positive(f, "inertia.unsprung_roll_rear_kg_m2", i.unsprung_roll_rear_kg_m2)?;
+        let t = &spec.tyre;
+        check_positive(f, "tyre.vertical_stiffness_n_per_m", t.vertical_stiffness_n_per_m)?;
+        check_range(f, "tyre.vertical_damping_n_s_per_m", t.vertical_damping_n_s_per_m, 0.0, 1e6)?;
+        check_range(f, "tyre.rolling_radius_m", t.rolling_radius_m, 0.1, 2.0)?;
+        check_positive(f, "tyre.spin_inertia_kg_m2", t.spin_inertia_kg_m2)?;
+
+        let wheelbase = g.cg_to_front_axle_m + g.cg_to_rear_axle_m;
+        let front = build_axle(
+            f,
+            "front",
+            &spec.front,
+            g.track_front_m,
+            m.sprung_kg * g.cg_to_rear_axle_m / wheelbase,
+            m.unsprung_front_axle_kg,
+            i.unsprung_roll_front_kg_m2,
+        )?;
+        let rear = build_axle(
+            f,
+            "rear",
+            &spec.rear,
+            g.track_rear_m,
+            m.sprung_kg * g.cg_to_front_axle_m / wheelbase,
+            m.unsprung_rear_axle_kg,
+            i.unsprung_roll_rear_kg_m2,
+        )?;
+        if let Some(fv) = &spec.full_vehicle {
+            check_range(f, "full_vehicle.front_roll_centre_height_m", fv.front_roll_centre_height_m, -0.5, 1.0)?;
+            check_range(f, "full_vehicle.steering_ratio", fv.steering_ratio, 1.0, 100.0)?;
+            check_positive(f, "full_vehicle.max_handwheel_rate_deg_s", fv.max_handwheel_rate_deg_s)?;
+            check_range(f, "full_vehicle.max_road_wheel_angle_rad", fv.max_road_wheel_angle_rad, 0.01, 1.5)?;
+            check_range(f, "full_vehicle.ackermann_fraction", fv.ackermann_fraction, 0.0, 1.5)?;
+            check_range(f, "full_vehicle.brake_front_share", fv.brake_front_share, 0.0, 1.0)?;
+            check_positive(f, "full_vehicle.max_brake_torque_n_m", fv.max_brake_torque_n_m)?;
+            check_positive(f, "full_vehicle.max_drive_torque_n_m", fv.max_drive_torque_n_m)?;
+            check_positive(f, "full_vehicle.max_drive_power_w", fv.max_drive_power_w)?;
+            check_range(f, "full_vehicle.rolling_resistance_coefficient", fv.rolling_resistance_coefficient, 0.0, 0.2)?;
+            check_range(f, "full_vehicle.drag_area_m2", fv.drag_area_m2, 0.0, 50.0)?;
+            check_range(f, "full_vehicle.air_density_kg_m3", fv.air_density_kg_m3, 0.0, 5.0)?;
+        }
+        Ok(Vehicle { path: path.to_path_buf(), spec, front, rear })
+    }
+
+    /// One axle.
+    pub fn axle(&self, position: AxlePosition) -> &Axle {
+        match position {
+            AxlePosition::Front => &self.front,
+            AxlePosition::Rear => &self.rear,
+        }
+    }
+
+    /// The full-vehicle section, or an error naming the key when the file has none.
+    pub fn full(&self) -> Result<&FullVehicleSpec> {
+        self.spec.full_vehicle.as_ref().ok_or_else(|| {
+            Error::input(&self.path, "full_vehicle", "missing: this vehicle file only describes the lumped models")
+        })
+    }
+
+    /// A path given in the vehicle file, resolved against the file's directory.
+    pub fn resolve(&self, relative: &Path) -> PathBuf {
+        self.path.parent().map_or_else(|| relative.to_path_buf(), |d| d.join(relative))
+    }
+
+    /// Wheelbase a + b (m).
+    pub fn wheelbase_m(&self) -> f64 {
+        self.spec.geometry.cg_to_front_axle_m + self.spec.geometry.cg_to_rear_axle_m
+    }
+
+    /// The driver's seat point in the chassis frame (m): 0.2 m behind the front axle line, 0.45 m
+    /// to the left, as in a forward-control van (ridelab's choice).
+    pub fn seat_point_m(&self) -> [f64; 2] {
+        [self.spec.geometry.cg_to_front_axle_m - 0.2, 0.45]
+    }
+
+    /// Mean of the front and rear tracks (m): the wheel paths of a manoeuvre's road.
+    pub fn mean_track_m(&self) -> f64 {
+        0.5 * (self.front.track_m + self.rear.track_m)
+    }
+
+    /// The vehicle with the given axle's spring and damper scaled (eq 15).
+    pub fn with_scales(&self, position: AxlePosition, scales: Scales) -> Vehicle {
+        let mut v = self.clone();
+        match position {
+            AxlePosition::Front => v.front.strut.scales = scales,
+            AxlePosition::Rear => v.rear.strut.scales = scales,
+        }
+        v
+    }
+}
+
+fn build_axle(
+    f: &Path,
+    key: &str,
+    spec: &AxleSpec,
+    track_m: f64,
+    sprung_mass_kg: f64,
+    unsprung_mass_kg: f64,
+    unsprung_roll_kg_m2: f64,
+) -> Result<Axle> {
+    let strut_spec = StrutSpec {
+        spring: spec.spring.clone(),
+        damper: spec.damper.clone(),
+        bump_stop: spec.bump_stop.clone(),
+        rebound_stop: spec.rebound_stop.clone(),
+    };
+    let corner_load = 0.5 * sprung_mass_kg * GRAVITY_M_S2;
+    let strut = Strut::from_spec(f, key, &strut_spec, corner_load)?;
+    let x_static = strut.static_compression_m(corner_load);
+    if x_static <= 0.0 {
+        return Err(Error::input(
+            f,
+            format!("{key}.spring"),
+            format!("spring does not carry the static corner load of {corner_load:.0} N in compression"),
+        ));
+    }
+    let antiroll = match &spec.antiroll_bar {
+        None => 0.0,
+        Some(bar) => antiroll_stiffness(f, &format!("{key}.antiroll_bar"), bar)?,
+    };
+    let spring_track_m = match spec.spring_track_m {
+        None => track_m,
+        Some(s) => check_range(f, &format!("{key}.spring_track_m"), s, 0.1, track_m)?,
+    };
+    Ok(Axle {
+        kind: spec.suspension,
+        strut,
+        antiroll_n_m_per_rad: antiroll,
+        track_m,
+        spring_track_m,
+        sprung_mass_kg,
+        unsprung_mass_kg,
+        unsprung_roll_kg_m2,
+    })
+}
+
+/// Antiroll bar roll stiffness (N m/rad): given directly, or eq 8, `K = G J / L_b`.
+pub fn antiroll_stiffness(f: &Path, key: &str, bar: &AntiRollBarSpec) -> Result<f64> {
+    match (bar.roll_stiffness_n_m_per_rad, bar.shear_modulus_pa, bar.polar_moment_m4, bar.length_m) {
+        (Some(k), None, None, None) => check_range(f, &format!("{key}.roll_stiffness_n_m_per_rad"), k, 0.0, 1e8),
+        (None, Some(g), Some(j), Some(l)) => {
+            let g = check_positive(f, &format!("{key}.shear_modulus_pa"), g)?;
+            let j = check_positive(f, &format!("{key}.polar_moment_m4"), j)?;
+            let l = check_positive(f, &format!("{key}.length_m"), l)?;
+            Ok(g * j / l)
+        }
+        _ => Err(Error::input(
+            f,
+            key,
+            "give either roll_stiffness_n_m_per_rad, or all of shear_modulus_pa, polar_moment_m4 and length_m (eq 8)",
+        )),
+    }
+}

@@ -1,0 +1,33 @@
+//! `ridelab check`: each manoeuvre file's plan for a vehicle and its verdicts, with a JUnit
+//! report for CI.
+
+use crate::foundation::error::Result;
+use crate::report::check::write_junit;
+use crate::verification::manoeuvre::Manoeuvre;
+use crate::verification::procedure::{Discard, Outcome, execute};
+use std::path::{Path, PathBuf};
+
+/// One file's outcome: its name, what its plan gave and the wall time (s).
+pub type FileOutcome = (String, Outcome, f64);
+
+/// Runs every manoeuvre file with the vehicle file `vehicle` (and `curves` applied when given),
+/// keeping no outputs; writes the JUnit report to `junit` when given.
+pub fn check(
+    manoeuvres: &[PathBuf],
+    vehicle: &Path,
+    curves: Option<&Path>,
+    junit: Option<&Path>,
+) -> Result<Vec<FileOutcome>> {
+    let vehicle = super::vehicle_with_curves(vehicle, curves)?;
+    let mut results = Vec::new();
+    for file in manoeuvres {
+        let started = std::time::Instant::now();
+        let m = Manoeuvre::load(file)?;
+        let outcome = execute(&m, &vehicle, &mut Discard)?;
+        results.push((file.display().to_string(), outcome, started.elapsed().as_secs_f64()));
+    }
+    if let Some(path) = junit {
+        write_junit(path, &results)?;
+    }
+    Ok(results)
+}

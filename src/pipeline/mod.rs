@@ -1,0 +1,23 @@
+//! One function per command: it reads the inputs, runs the seed half or the verification half
+//! (or both, for the study) and hands the results to the report writers, returning what the
+//! command line prints. The binary calls one of these and prints; it decides nothing.
+
+pub mod check;
+pub mod optimise;
+pub mod run;
+pub mod study;
+pub mod verify;
+
+use crate::foundation::curves::CurvesFile;
+use crate::foundation::error::Result;
+use crate::foundation::vehicle::Vehicle;
+use std::path::Path;
+
+/// The vehicle file `vehicle`, with the optimised curves `curves` applied when given.
+pub fn vehicle_with_curves(vehicle: &Path, curves: Option<&Path>) -> Result<Vehicle> {
+    let v = Vehicle::load(vehicle)?;
+    Ok(match curves {
+        Some(c) => CurvesFile::load(c)?.apply(&v),
+        None => v,
+    })
+}

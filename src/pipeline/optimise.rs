@@ -1,0 +1,64 @@
+//! `ridelab optimise` and `ridelab grid`: one axle of the seed's method, by SLSQP or on a grid,
+//! with its outputs.
+
+use crate::foundation::error::Result;
+use crate::foundation::progress::Progress;
+use crate::foundation::vehicle::Vehicle;
+use crate::report::recording::write_history_recording;
+use crate::report::study::{write_grid, write_optimisation};
+use crate::seed::objective::{Objective, Problem};
+use crate::seed::optimise::{GridMap, Optimum};
+use crate::seed::study::{grid_map, slsqp};
+use std::path::Path;
+
+/// One axle's optimisation and where its vehicle came from.
+pub struct Optimisation {
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// The objective.
+    pub objective: Objective,
+    /// The optimum.
+    pub optimum: Optimum,
+}
+
+/// Optimises `problem` on the vehicle file `vehicle_path` by SLSQP (at most `max_iterations`),
+/// writing `optimised.toml`, `history.csv`, figures and (when `record`) `recording.rrd` to `out`.
+pub fn optimise(
+    vehicle_path: &Path,
+    problem: Problem,
+    max_iterations: usize,
+    out: &Path,
+    record: bool,
+    progress: &Progress,
+) -> Result<Optimisation> {
+    let vehicle = Vehicle::load(vehicle_path)?;
+    let objective = Objective::new(&vehicle, problem)?;
+    let optimum = slsqp(&objective, max_iterations, "SLSQP", progress)?;
+    write_optimisation(out, &vehicle, &objective, &optimum)?;
+    if record {
+        let model = objective.problem.model;
+        write_history_recording(&out.join("recording.rrd"), "ridelab optimise", model, Some(&optimum), None)?;
+    }
+    Ok(Optimisation { vehicle, objective, optimum })
+}
+
+/// Maps `problem`'s objective on an `n` x `n` grid, writing `grid.csv`, its figure and (when
+/// `record`) `recording.rrd` to `out`.
+pub fn grid(
+    vehicle_path: &Path,
+    problem: Problem,
+    n: usize,
+    out: &Path,
+    record: bool,
+    progress: &Progress,
+) -> Result<(Objective, GridMap)> {
+    let vehicle = Vehicle::load(vehicle_path)?;
+    let objective = Objective::new(&vehicle, problem)?;
+    let map = grid_map(&objective, n, "grid", progress)?;
+    write_grid(out, &map, None)?;
+    if record {
+        let model = objective.problem.model;
+        write_history_recording(&out.join("recording.rrd"), "ridelab grid", model, None, Some(&map))?;
+    }
+    Ok((objective, map))
+}

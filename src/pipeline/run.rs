@@ -1,0 +1,50 @@
+//! `ridelab run`: a manoeuvre file's plan with the full vehicle, every run written as it
+//! finishes ([`RunWriter`]), then the plan's `summary.json`.
+
+use crate::foundation::error::Result;
+use crate::report::run::{RunWriter, default_out};
+use crate::verification::manoeuvre::Manoeuvre;
+use crate::verification::procedure::{Outcome, execute};
+use std::path::PathBuf;
+
+/// What `ridelab run` was asked.
+#[derive(Debug, Clone)]
+pub struct RunRequest {
+    /// Manoeuvre file.
+    pub manoeuvre: PathBuf,
+    /// Vehicle file.
+    pub vehicle: PathBuf,
+    /// Optimised curves to apply.
+    pub curves: Option<PathBuf>,
+    /// Output directory; `runs/<manoeuvre stem>` when absent.
+    pub out: Option<PathBuf>,
+    /// Sample rate of `telemetry.csv` (Hz).
+    pub telemetry_rate_hz: f64,
+    /// Write `recording.rrd`.
+    pub record: bool,
+}
+
+/// What a run gave.
+pub struct RunReport {
+    /// The manoeuvre.
+    pub manoeuvre: Manoeuvre,
+    /// Its outcome.
+    pub outcome: Outcome,
+    /// Where the outputs are.
+    pub out: PathBuf,
+}
+
+/// Runs `req`'s manoeuvre and writes its outputs.
+pub fn run(req: &RunRequest) -> Result<RunReport> {
+    let started = std::time::Instant::now();
+    let m = Manoeuvre::load(&req.manoeuvre)?;
+    let vehicle = super::vehicle_with_curves(&req.vehicle, req.curves.as_deref())?;
+    let out = req.out.clone().unwrap_or_else(|| default_out(&req.manoeuvre));
+    let inputs = serde_json::json!({
+        "manoeuvre": req.manoeuvre, "vehicle": req.vehicle, "curves": req.curves, "spec": m.spec,
+    });
+    let mut writer = RunWriter::new(&m, &vehicle, &out, req.telemetry_rate_hz, req.record, inputs)?;
+    let outcome = execute(&m, &vehicle, &mut writer)?;
+    writer.finish(&outcome, started.elapsed().as_secs_f64())?;
+    Ok(RunReport { manoeuvre: m, outcome, out })
+}

@@ -1,0 +1,65 @@
+//! `ridelab study`: the seed's chain on a vehicle (front on the quarter car, rear on the half
+//! car, each by SLSQP with its grid cross-check), its outputs, and the verification of the
+//! optimised curves in the full vehicle (seed section 5.3) when the vehicle file describes one.
+
+use crate::foundation::error::Result;
+use crate::foundation::io::write_text;
+use crate::foundation::progress::Progress;
+use crate::foundation::vehicle::Vehicle;
+use crate::report::study::{axle_json, write_study};
+use crate::seed::objective::Problem;
+use crate::seed::study::Study;
+use crate::verification::procedure::compare::{Comparison, compare, default_manoeuvres};
+use std::path::Path;
+
+/// What the study gave.
+pub struct StudyReport {
+    /// Both axles and the curves.
+    pub study: Study,
+    /// The verification, when the vehicle has full-vehicle data.
+    pub comparisons: Option<Vec<Comparison>>,
+    /// The study's `summary.json`.
+    pub summary: serde_json::Value,
+}
+
+/// Runs the study of the vehicle file `vehicle_path` on `problems` (quarter car, half car) with
+/// `n` x `n` grids, writing everything into `out`.
+pub fn study(
+    vehicle_path: &Path,
+    problems: [Problem; 2],
+    n: usize,
+    out: &Path,
+    progress: &Progress,
+) -> Result<StudyReport> {
+    let vehicle = Vehicle::load(vehicle_path)?;
+    let study = crate::seed::study::run(&vehicle, problems, n, progress)?;
+    write_study(out, &vehicle, &study)?;
+    let mut summary = serde_json::Map::new();
+    for a in &study.axles {
+        summary.insert(a.axle().name().to_string(), axle_json(a));
+    }
+    let curves_path = out.join("optimised.toml");
+    let comparisons = if vehicle.spec.full_vehicle.is_some() {
+        let comparisons = compare(&vehicle, &study.curves, &default_manoeuvres())?;
+        crate::report::verify::write_all(
+            &out.join("verify"),
+            (vehicle_path, &vehicle),
+            (&curves_path, &study.curves),
+            &comparisons,
+        )?;
+        let mut v = serde_json::Map::new();
+        for c in &comparisons {
+            v.insert(
+                c.manoeuvre.file.display().to_string(),
+                serde_json::json!({ "default": c.default.metrics.headline(), "optimised": c.optimised.metrics.headline() }),
+            );
+        }
+        summary.insert("verification".to_string(), serde_json::Value::Object(v));
+        Some(comparisons)
+    } else {
+        None
+    };
+    let summary = serde_json::Value::Object(summary);
+    write_text(&out.join("summary.json"), &serde_json::to_string_pretty(&summary).expect("JSON"))?;
+    Ok(StudyReport { study, comparisons, summary })
+}

@@ -1,0 +1,18 @@
+//! `ridelab verify`: default against optimised curves through the verification manoeuvres.
+
+use crate::foundation::curves::CurvesFile;
+use crate::foundation::error::Result;
+use crate::foundation::vehicle::Vehicle;
+use crate::verification::procedure::compare::{Comparison, compare, default_manoeuvres};
+use std::path::{Path, PathBuf};
+
+/// Runs `manoeuvres` (the seed's three when empty) with the vehicle file's default curves and
+/// with `curves_path` applied; writes `report.md`, its figures and `recording.rrd` into `out`.
+pub fn verify(vehicle_path: &Path, curves_path: &Path, manoeuvres: &[PathBuf], out: &Path) -> Result<Vec<Comparison>> {
+    let vehicle = Vehicle::load(vehicle_path)?;
+    let curves = CurvesFile::load(curves_path)?;
+    let manoeuvres = if manoeuvres.is_empty() { default_manoeuvres() } else { manoeuvres.to_vec() };
+    let comparisons = compare(&vehicle, &curves, &manoeuvres)?;
+    crate::report::verify::write_all(out, (vehicle_path, &vehicle), (curves_path, &curves), &comparisons)?;
+    Ok(comparisons)
+}

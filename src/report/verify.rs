@@ -1,0 +1,142 @@
+//! The verification report (seed section 5.3): `report.md` comparing default and optimised
+//! curves manoeuvre by manoeuvre, its figures (seed Figs 26-30) and the two-tree
+//! `recording.rrd`.
+
+use crate::foundation::curves::CurvesFile;
+use crate::foundation::error::Result;
+use crate::foundation::io::write_text;
+use crate::foundation::vehicle::Vehicle;
+use crate::report::plot::{Axes, Series, line_plot};
+use crate::report::recording::{Overlay, Recording, SCENE_EVERY, run_blueprint};
+use crate::verification::manoeuvre::Telemetry;
+use crate::verification::metrics::Metrics;
+use crate::verification::procedure::compare::Comparison;
+use crate::verification::sim::CORNERS;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The scalar metrics compared in the report, with their labels.
+fn rows(m: &Metrics) -> Vec<(String, f64)> {
+    let mut r = vec![
+        ("max |roll| (deg)".to_string(), m.max_abs_roll_deg),
+        ("max |roll rate| (deg/s)".into(), m.max_abs_roll_rate_deg_s),
+        ("peak yaw rate (deg/s)".into(), m.peak_yaw_rate_deg_s),
+        ("RMS yaw rate (deg/s)".into(), m.rms_yaw_rate_deg_s),
+        ("peak lateral acceleration (m/s^2)".into(), m.peak_lateral_accel_m_s2),
+        ("max |sideslip| (deg)".into(), m.max_abs_sideslip_deg),
+        ("max path deviation (m)".into(), m.max_path_deviation_m),
+        ("cone hits".into(), m.cone_hits.len() as f64),
+        ("max two-wheel lift (m)".into(), m.max_two_wheel_lift_m),
+    ];
+    for (k, c) in CORNERS.iter().enumerate() {
+        r.push((format!("tyre-load range {c} (N)"), m.tyre_load_range_n[k]));
+    }
+    for (k, c) in CORNERS.iter().chain(["seat"].iter()).enumerate() {
+        r.push((format!("Wk-weighted body acceleration RMS {c} (m/s^2)"), m.body_accel_wk_rms_m_s2[k]));
+    }
+    r
+}
+
+/// Writes `recording.rrd` with every comparison: entity trees `default/<manoeuvre>/...` and
+/// `optimised/<manoeuvre>/...`, so the two overlay in the viewer; its default blueprint has a tab
+/// per manoeuvre overlaying both runs.
+pub fn write_recording(dir: &Path, vehicle: &Vehicle, curves: &CurvesFile, comparisons: &[Comparison]) -> Result<()> {
+    let tabs: Vec<Overlay> = comparisons
+        .iter()
+        .map(|c| {
+            let stem = c.manoeuvre.stem();
+            Overlay { prefixes: vec![format!("default/{stem}"), format!("optimised/{stem}")], name: stem }
+        })
+        .collect();
+    let rec = Recording::create_with_blueprint(&dir.join("recording.rrd"), "ridelab verify", run_blueprint(&tabs))?;
+    let optimised = curves.apply(vehicle);
+    for (c, tab) in comparisons.iter().zip(&tabs) {
+        rec.log_run(&tab.prefixes[0], vehicle, &c.default, SCENE_EVERY)?;
+        rec.log_run(&tab.prefixes[1], &optimised, &c.optimised, SCENE_EVERY)?;
+    }
+    rec.finish()
+}
+
+/// Writes `report.md` and the comparison figures (seed Figs 26-30) into `dir`.
+pub fn write_report(dir: &Path, vehicle: &Path, curves: &Path, comparisons: &[Comparison]) -> Result<()> {
+    let mut md = format!(
+        "# Verification: default against optimised curves\n\nVehicle `{}`, curves `{}`, ridelab {}.\n",
+        vehicle.display(),
+        curves.display(),
+        env!("CARGO_PKG_VERSION")
+    );
+    for c in comparisons {
+        let stem = c.manoeuvre.stem();
+        let _ = write!(
+            md,
+            "\n## {} (`{}`)\n\n| metric | default | optimised | change |\n|---|---|---|---|\n",
+            c.name(),
+            c.manoeuvre.file.display()
+        );
+        for ((label, a), (_, b)) in rows(&c.default.metrics).into_iter().zip(rows(&c.optimised.metrics)) {
+            let change = if a.abs() > 1e-12 { format!("{:+.1} %", 100.0 * (b - a) / a.abs()) } else { "-".into() };
+            let _ = writeln!(md, "| {} | {a:.4} | {b:.4} | {change} |", label.replace('|', "\\|"));
+        }
+        let time = |t: &Telemetry| -> Vec<f64> { t.states.iter().map(|s| s.t_s).collect() };
+        let (t0, t1) = (time(&c.default.run.telemetry), time(&c.optimised.run.telemetry));
+        for (file, title, label, f) in [
+            ("roll", "Roll angle", "roll angle (deg)", 0usize),
+            ("roll_rate", "Roll rate", "roll rate (deg/s)", 1),
+            ("yaw_rate", "Yaw rate", "yaw rate (deg/s)", 2),
+        ] {
+            let pick = |t: &Telemetry| -> Vec<f64> {
+                t.states
+                    .iter()
+                    .map(|s| match f {
+                        0 => s.roll_pitch_yaw_rad[0].to_degrees(),
+                        1 => s.angular_velocity_body_rad_s[0].to_degrees(),
+                        _ => s.angular_velocity_body_rad_s[2].to_degrees(),
+                    })
+                    .collect()
+            };
+            let (y0, y1) = (pick(&c.default.run.telemetry), pick(&c.optimised.run.telemetry));
+            let name = format!("{stem}_{file}.svg");
+            line_plot(
+                &dir.join(&name),
+                &format!("{title}: {}", c.name()),
+                "time (s)",
+                label,
+                Axes::Linear,
+                &[Series { label: "default", x: &t0, y: &y0 }, Series { label: "optimised", x: &t1, y: &y1 }],
+            )?;
+            let _ = writeln!(md, "\n![{title}]({name})");
+        }
+        for (kind, d, o) in [
+            ("body", &c.default.metrics.body_accel_psd, &c.optimised.metrics.body_accel_psd),
+            ("wheel", &c.default.metrics.wheel_accel_psd, &c.optimised.metrics.wheel_accel_psd),
+        ] {
+            for (k, corner) in CORNERS.iter().enumerate() {
+                let name = format!("{stem}_psd_{kind}_{}.svg", corner.to_lowercase());
+                line_plot(
+                    &dir.join(&name),
+                    &format!("{corner} {kind} vertical acceleration PSD: {}", c.name()),
+                    "frequency (Hz)",
+                    "PSD ((m/s^2)^2/Hz)",
+                    Axes::LogLog,
+                    &[
+                        Series { label: "default", x: &d[k].frequency[1..], y: &d[k].density[1..] },
+                        Series { label: "optimised", x: &o[k].frequency[1..], y: &o[k].density[1..] },
+                    ],
+                )?;
+                let _ = writeln!(md, "\n![{corner} {kind} PSD]({name})");
+            }
+        }
+    }
+    write_text(&dir.join("report.md"), &md)
+}
+
+/// Writes `report.md`, its figures and `recording.rrd` of `comparisons` into `out`.
+pub fn write_all(
+    out: &Path,
+    (vehicle_path, vehicle): (&Path, &Vehicle),
+    (curves_path, curves): (&Path, &CurvesFile),
+    comparisons: &[Comparison],
+) -> Result<()> {
+    write_report(out, vehicle_path, curves_path, comparisons)?;
+    write_recording(out, vehicle, curves, comparisons)
+}

@@ -1,0 +1,165 @@
+//! A checked manoeuvre file and the plan it asks for, decided once at load time: one
+//! closed-loop run, an FMVSS 126 amplitude series, or an ISO 3888 entry-speed search.
+//! Amplitudes given as multiples of delta_0.3g keep their SIS file, resolved against the
+//! manoeuvre file's folder; they are measured by `verification::procedure::sis` before any run.
+
+use super::driver::SteeringRobot;
+use super::spec::{AmplitudeSeries, ManoeuvreSpec, SpeedSearch, SteeringSpec};
+use crate::foundation::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// What a manoeuvre file asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Plan {
+    /// One closed-loop run at `target_kmh`.
+    Single {
+        /// Entry and target speed (km/h).
+        target_kmh: f64,
+    },
+    /// The FMVSS 126 amplitude series (S7.9): one run per amplitude and steering direction.
+    Series {
+        /// Entry speed of every run (km/h).
+        target_kmh: f64,
+        /// The multiples of delta_0.3g and the directions.
+        series: AmplitudeSeries,
+        /// The SIS manoeuvre that measures delta_0.3g.
+        sis_file: PathBuf,
+        /// Largest amplitude (deg).
+        cap_deg: Option<f64>,
+    },
+    /// The ISO 3888 entry-speed search: one run per entry speed.
+    Search(SpeedSearch),
+}
+
+/// Where an open-loop amplitude comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AmplitudeSource {
+    /// Given in degrees of handwheel.
+    Degrees(f64),
+    /// A multiple of delta_0.3g, measured by running the SIS manoeuvre `sis_file`.
+    SisMultiple {
+        /// The multiple.
+        multiple: f64,
+        /// The SIS manoeuvre, resolved against the manoeuvre file's folder.
+        sis_file: PathBuf,
+    },
+}
+
+/// The open-loop amplitude of a single run, before delta_0.3g is known.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteeringAmplitude {
+    /// Degrees, or a multiple of delta_0.3g.
+    pub source: AmplitudeSource,
+    /// Largest amplitude (deg).
+    pub cap_deg: Option<f64>,
+}
+
+/// A manoeuvre file, checked, with its plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Manoeuvre {
+    /// The file it was read from (named in errors; SIS files are relative to it).
+    pub file: PathBuf,
+    /// Its contents.
+    pub spec: ManoeuvreSpec,
+    /// What it asks for.
+    pub plan: Plan,
+    /// The open-loop amplitude of a single run's step, sine or fishhook; `None` for a ramp, a
+    /// series (whose plan sets the amplitudes) or closed-loop steering.
+    pub amplitude: Option<SteeringAmplitude>,
+}
+
+impl Manoeuvre {
+    /// Reads, checks and plans the manoeuvre file `file`.
+    pub fn load(file: &Path) -> Result<Manoeuvre> {
+        Manoeuvre::new(file, ManoeuvreSpec::load(file)?)
+    }
+
+    /// Checks and plans `spec`, read from (or standing for) `file`.
+    pub fn new(file: &Path, spec: ManoeuvreSpec) -> Result<Manoeuvre> {
+        spec.validate(file)?;
+        let relative = |sis: &Path| file.parent().map_or_else(|| sis.to_path_buf(), |d| d.join(sis));
+        let series = match &spec.steering {
+            Some(SteeringSpec::SineWithDwell { amplitude, series: Some(series), .. }) => {
+                let sis = amplitude.sis_file.as_deref().expect("validate: a series has its sis_file");
+                Some((series.clone(), relative(sis), amplitude.max_deg))
+            }
+            _ => None,
+        };
+        let plan = match (&spec.speed.search, series) {
+            (Some(search), _) => Plan::Search(search.clone()),
+            (None, Some((series, sis_file, cap_deg))) => {
+                Plan::Series { target_kmh: target_kmh(file, &spec)?, series, sis_file, cap_deg }
+            }
+            (None, None) => Plan::Single { target_kmh: target_kmh(file, &spec)? },
+        };
+        let amplitude = match (&spec.steering, &plan) {
+            (_, Plan::Series { .. }) => None,
+            (
+                Some(
+                    SteeringSpec::Step { amplitude: a, .. }
+                    | SteeringSpec::SineWithDwell { amplitude: a, .. }
+                    | SteeringSpec::Fishhook { amplitude: a, .. },
+                ),
+                _,
+            ) => {
+                let source = match (a.deg, a.sis_multiple, &a.sis_file) {
+                    (Some(d), None, None) => AmplitudeSource::Degrees(d),
+                    (None, Some(k), Some(sis)) => AmplitudeSource::SisMultiple { multiple: k, sis_file: relative(sis) },
+                    _ => {
+                        return Err(Error::input(
+                            file,
+                            "steering.amplitude",
+                            "give either `deg`, or `sis_multiple` with `sis_file`",
+                        ));
+                    }
+                };
+                Some(SteeringAmplitude { source, cap_deg: a.max_deg })
+            }
+            _ => None,
+        };
+        Ok(Manoeuvre { file: file.to_path_buf(), spec, plan, amplitude })
+    }
+
+    /// Its display name.
+    pub fn name(&self) -> &str {
+        &self.spec.name
+    }
+
+    /// The file's stem (`iso3888-1`): the root of its recording's entity tree.
+    pub fn stem(&self) -> String {
+        self.file.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into())
+    }
+
+    /// The open-loop steering robot for a handwheel amplitude `amplitude_rad` (signed; unused by
+    /// a ramp); `None` when the driver steers along the course.
+    pub fn robot(&self, amplitude_rad: f64) -> Option<SteeringRobot> {
+        Some(match self.spec.steering.as_ref()? {
+            SteeringSpec::Ramp { start_s, rate_deg_s } => {
+                SteeringRobot::Ramp { start_s: *start_s, rate_rad_s: rate_deg_s.to_radians() }
+            }
+            SteeringSpec::Step { start_s, rate_deg_s, .. } => {
+                SteeringRobot::Step { start_s: *start_s, angle_rad: amplitude_rad, rate_rad_s: rate_deg_s.to_radians() }
+            }
+            SteeringSpec::SineWithDwell { start_s, frequency_hz, dwell_s, .. } => SteeringRobot::SineWithDwell {
+                start_s: *start_s,
+                amplitude_rad,
+                frequency_hz: *frequency_hz,
+                dwell_s: *dwell_s,
+            },
+            SteeringSpec::Fishhook { start_s, rate_deg_s, dwell_roll_rate_deg_s, hold_s, .. } => {
+                SteeringRobot::Fishhook {
+                    start_s: *start_s,
+                    amplitude_rad,
+                    rate_rad_s: rate_deg_s.to_radians(),
+                    dwell_roll_rate_rad_s: dwell_roll_rate_deg_s.to_radians(),
+                    hold_s: *hold_s,
+                }
+            }
+        })
+    }
+}
+
+/// The target speed of a file without a search.
+fn target_kmh(file: &Path, spec: &ManoeuvreSpec) -> Result<f64> {
+    spec.speed.target_kmh.ok_or_else(|| Error::input(file, "speed.target_kmh", "missing (needed for one run)"))
+}

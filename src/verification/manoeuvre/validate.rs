@@ -1,0 +1,228 @@
+//! Range and consistency checks of a manoeuvre file, each error one `file: key: reason` line.
+//! A file that passes them can be turned into its [`super::Plan`] without further checks.
+
+use super::spec::{Amplitude, AmplitudeSeries, CourseSpec, MAX_SERIES_RUNS, ManoeuvreSpec, SpeedSearch, SteeringSpec};
+use crate::foundation::error::{Error, Result, check_positive, check_range};
+use std::path::Path as FsPath;
+
+impl ManoeuvreSpec {
+    /// Reads and checks a manoeuvre file.
+    pub fn load(path: &FsPath) -> Result<ManoeuvreSpec> {
+        let m: ManoeuvreSpec = crate::foundation::io::read_toml(path)?;
+        m.validate(path)?;
+        Ok(m)
+    }
+
+    /// Checks the values; `f` names the file in errors.
+    pub fn validate(&self, f: &FsPath) -> Result<()> {
+        self.validate_road(f)?;
+        self.validate_speed(f)?;
+        check_positive(f, "driver.min_look_ahead_m", self.driver.min_look_ahead_m)?;
+        check_range(f, "driver.preview_s", self.driver.preview_s, 0.0, 10.0)?;
+        check_range(f, "max_time_s", self.max_time_s, 0.1, 3600.0)?;
+        self.validate_course(f)?;
+        self.validate_ramp(f)?;
+        self.validate_criteria(f)?;
+        if let Some(SteeringSpec::SineWithDwell { amplitude, series: Some(series), .. }) = &self.steering {
+            validate_series(f, amplitude, series)?;
+        }
+        Ok(())
+    }
+
+    /// The road: length, width, spacing, rough section within it, disturbances.
+    fn validate_road(&self, f: &FsPath) -> Result<()> {
+        check_range(f, "road.length_m", self.road.length_m, 20.0, 20_000.0)?;
+        check_range(f, "road.width_m", self.road.width_m, 3.0, 1000.0)?;
+        check_range(f, "road.dx_m", self.road.dx_m, 0.005, 1.0)?;
+        if let Some(r) = &self.road.rough {
+            r.spectrum.validate(f, "road.rough.spectrum")?;
+            if !(r.from_m >= 0.0 && r.to_m > r.from_m && r.to_m <= self.road.length_m) {
+                return Err(Error::input(f, "road.rough", "needs 0 <= from_m < to_m <= road.length_m"));
+            }
+        }
+        for (i, d) in self.road.disturbances.iter().enumerate() {
+            d.validate(f, &format!("road.disturbances[{i}]"), self.road.length_m, self.road.dx_m)?;
+        }
+        Ok(())
+    }
+
+    /// The speed programme: either one target speed or an entry-speed search.
+    fn validate_speed(&self, f: &FsPath) -> Result<()> {
+        match (self.speed.target_kmh, &self.speed.search) {
+            (Some(v), None) => check_range(f, "speed.target_kmh", v, 1.0, 250.0).map(|_| ()),
+            (None, Some(search)) => self.validate_search(f, search),
+            (Some(_), Some(_)) => Err(Error::input(
+                f,
+                "speed.target_kmh",
+                "give either `target_kmh` or `search` (the search sets the entry speed), not both",
+            )),
+            (None, None) => Err(Error::input(f, "speed.target_kmh", "missing (or give an entry-speed `search`)")),
+        }
+    }
+
+    /// The course's own dimensions, and that the road holds it.
+    fn validate_course(&self, f: &FsPath) -> Result<()> {
+        match self.course {
+            CourseSpec::Iso3888_1 { entry_x_m } => {
+                check_range(f, "course.entry_x_m", entry_x_m, 10.0, self.road.length_m - 130.0)?;
+            }
+            CourseSpec::Iso3888_2 { entry_x_m } => {
+                check_range(f, "course.entry_x_m", entry_x_m, 10.0, self.road.length_m - 70.0)?;
+            }
+            CourseSpec::Straight => {}
+            CourseSpec::ConstantRadius { radius_m } => {
+                check_range(f, "course.radius_m", radius_m, 10.0, 1000.0)?;
+                let need = 2.0 * radius_m + 20.0;
+                for (key, v) in [("road.length_m", self.road.length_m), ("road.width_m", self.road.width_m)] {
+                    if v < need {
+                        return Err(Error::input(
+                            f,
+                            key,
+                            format!("{v} m cannot hold the {radius_m} m circle with 10 m to spare (need {need} m)"),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The speed ramp (ISO 4138): a rate and a top, only with a target speed.
+    fn validate_ramp(&self, f: &FsPath) -> Result<()> {
+        if let Some(rate) = self.speed.ramp_kmh_per_s {
+            check_range(f, "speed.ramp_kmh_per_s", rate, 0.0, 36.0)?;
+            if self.speed.search.is_some() {
+                return Err(Error::input(f, "speed.ramp_kmh_per_s", "a ramp needs `target_kmh`, not a `search`"));
+            }
+        }
+        if let Some(top) = self.speed.ramp_to_kmh {
+            check_range(f, "speed.ramp_to_kmh", top, self.speed.target_kmh.unwrap_or(1.0), 250.0)?;
+            if self.speed.ramp_kmh_per_s.is_none() {
+                return Err(Error::input(f, "speed.ramp_to_kmh", "needs `ramp_kmh_per_s`"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Criteria that only some manoeuvres can measure: ISO 4138 gradients on a circle, ISO 7401
+    /// times on a step steer, the required entry speed of a search.
+    fn validate_criteria(&self, f: &FsPath) -> Result<()> {
+        let is_circle = matches!(self.course, CourseSpec::ConstantRadius { .. });
+        for (key, limit) in [
+            ("min_understeer_gradient_deg_per_g", self.criteria.min_understeer_gradient_deg_per_g),
+            ("max_understeer_gradient_deg_per_g", self.criteria.max_understeer_gradient_deg_per_g),
+            ("max_roll_gradient_deg_per_g", self.criteria.max_roll_gradient_deg_per_g),
+        ] {
+            if let Some(limit) = limit {
+                let key = format!("criteria.{key}");
+                check_range(f, &key, limit, -100.0, 100.0)?;
+                if !is_circle {
+                    return Err(Error::input(
+                        f,
+                        key,
+                        "an ISO 4138 criterion needs `course.type = \"constant_radius\"`",
+                    ));
+                }
+            }
+        }
+        let is_step = matches!(self.steering, Some(SteeringSpec::Step { .. }));
+        for (key, limit) in self.criteria.step_response_limits() {
+            if let Some(limit) = limit {
+                let key = format!("criteria.{key}");
+                check_range(f, &key, limit, 0.0, 100.0)?;
+                if !is_step {
+                    return Err(Error::input(f, key, "an ISO 7401 criterion needs `steering.type = \"step\"`"));
+                }
+            }
+        }
+        if let Some(min) = self.criteria.min_passing_entry_kmh {
+            let key = "criteria.min_passing_entry_kmh";
+            let Some(search) = &self.speed.search else {
+                return Err(Error::input(f, key, "needs an entry-speed search (`speed.search`)"));
+            };
+            check_range(f, key, min, 1.0, search.to_kmh)?;
+        }
+        Ok(())
+    }
+
+    /// Checks an entry-speed search: speeds within 1..250 km/h, `step_kmh > 0`,
+    /// `to_kmh >= from_kmh`, at most [`MAX_SERIES_RUNS`] runs, an ISO 3888 course, no amplitude
+    /// series besides.
+    fn validate_search(&self, f: &FsPath, search: &SpeedSearch) -> Result<()> {
+        let key = "speed.search";
+        check_range(f, &format!("{key}.from_kmh"), search.from_kmh, 1.0, 250.0)?;
+        check_range(f, &format!("{key}.to_kmh"), search.to_kmh, 1.0, 250.0)?;
+        check_positive(f, &format!("{key}.step_kmh"), search.step_kmh)?;
+        if search.to_kmh < search.from_kmh {
+            return Err(Error::input(
+                f,
+                format!("{key}.to_kmh"),
+                format!("must be >= from_kmh ({}), got {}", search.from_kmh, search.to_kmh),
+            ));
+        }
+        if (search.to_kmh - search.from_kmh) / search.step_kmh >= MAX_SERIES_RUNS as f64 {
+            return Err(Error::input(f, key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
+        }
+        if !matches!(self.course, CourseSpec::Iso3888_1 { .. } | CourseSpec::Iso3888_2 { .. }) {
+            return Err(Error::input(
+                f,
+                key,
+                "an entry-speed search needs `course.type = \"iso3888_1\"` or `\"iso3888_2\"`",
+            ));
+        }
+        if self.series().is_some() {
+            return Err(Error::input(f, key, "one series per file: not with `steering.series`"));
+        }
+        Ok(())
+    }
+
+    /// The amplitude series of the steering input, if it has one.
+    pub fn series(&self) -> Option<&AmplitudeSeries> {
+        match &self.steering {
+            Some(SteeringSpec::SineWithDwell { series, .. }) => series.as_ref(),
+            _ => None,
+        }
+    }
+}
+
+/// Checks an FMVSS 126 amplitude series: positive multiples, ascending, at most
+/// [`MAX_SERIES_RUNS`] runs, the amplitude given only by its SIS file (and cap), each direction
+/// once.
+fn validate_series(f: &FsPath, amplitude: &Amplitude, series: &AmplitudeSeries) -> Result<()> {
+    let key = "steering.series";
+    check_positive(f, &format!("{key}.from_sis_multiple"), series.from_sis_multiple)?;
+    check_positive(f, &format!("{key}.step_sis_multiple"), series.step_sis_multiple)?;
+    check_positive(f, &format!("{key}.to_sis_multiple"), series.to_sis_multiple)?;
+    check_range(f, &format!("{key}.min_last_deg"), series.min_last_deg, 0.0, 3600.0)?;
+    if series.to_sis_multiple < series.from_sis_multiple {
+        return Err(Error::input(
+            f,
+            format!("{key}.to_sis_multiple"),
+            format!("must be >= from_sis_multiple ({}), got {}", series.from_sis_multiple, series.to_sis_multiple),
+        ));
+    }
+    let n = (series.to_sis_multiple - series.from_sis_multiple) / series.step_sis_multiple;
+    if n > MAX_SERIES_RUNS as f64 {
+        return Err(Error::input(f, key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
+    }
+    if amplitude.deg.is_some() || amplitude.sis_multiple.is_some() || amplitude.sis_file.is_none() {
+        return Err(Error::input(
+            f,
+            "steering.amplitude",
+            "with a series give only `sis_file` (and `max_deg`): the series sets the multiples",
+        ));
+    }
+    if let Some(cap) = amplitude.max_deg {
+        check_positive(f, "steering.amplitude.max_deg", cap)?;
+    }
+    let d = &series.directions;
+    let each_once = d.iter().enumerate().all(|(i, x)| !d[..i].contains(x));
+    if d.is_empty() || !each_once {
+        return Err(Error::input(
+            f,
+            format!("{key}.directions"),
+            "give \"left\", \"right\" or both, each once (FMVSS 126 S7.9 runs both)",
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,225 @@
+//! Metrics of one full-vehicle run (seed section 5.3: roll, roll rate, yaw rate, body and wheel
+//! acceleration PSDs, ISO 2631-1 Wk-weighted body acceleration), with the measures of the
+//! standards a manoeuvre may run: ISO 7401 step steer ([`iso7401`]), FMVSS 126 sine with dwell
+//! ([`fmvss126`]), ISO 4138 constant radius ([`iso4138`]); and the verdicts of a file's pass
+//! criteria on them ([`verdict`]).
+
+pub mod fmvss126;
+pub mod iso4138;
+pub mod iso7401;
+pub mod verdict;
+
+pub use fmvss126::{Fmvss126, handwheel_at_0_3g};
+pub use iso4138::{SteadyStateHandling, SteadyTurn, slope};
+pub use iso7401::{STEADY_WINDOW_S, StepResponse, step_response};
+pub use verdict::{Verdict, verdicts};
+
+use crate::foundation::signal::iso2631::{Weighting, weight_frequency_domain};
+use crate::foundation::signal::{Psd, rms, welch_psd};
+use crate::foundation::vehicle::Vehicle;
+use crate::verification::manoeuvre::{Cone, Course, Ending, Telemetry};
+use serde::Serialize;
+
+/// Two-wheel lift threshold, NHTSA: 2 in (m).
+pub const TWO_WHEEL_LIFT_M: f64 = 0.0508;
+
+/// A cone that the vehicle's footprint touched.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ConeHit {
+    /// The cone.
+    pub cone: Cone,
+    /// First time of contact (s).
+    pub t_s: f64,
+}
+
+/// The metrics of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Metrics {
+    /// How the run ended (`stopped`, `time limit`, `rollover`).
+    pub ending: Ending,
+    /// Duration (s).
+    pub duration_s: f64,
+    /// Largest |roll angle| (deg).
+    pub max_abs_roll_deg: f64,
+    /// Largest |roll rate| (deg/s).
+    pub max_abs_roll_rate_deg_s: f64,
+    /// Largest |yaw rate| (deg/s).
+    pub peak_yaw_rate_deg_s: f64,
+    /// RMS yaw rate (deg/s).
+    pub rms_yaw_rate_deg_s: f64,
+    /// Largest |lateral acceleration| (m/s^2).
+    pub peak_lateral_accel_m_s2: f64,
+    /// Largest |sideslip| at the CoG (deg).
+    pub max_abs_sideslip_deg: f64,
+    /// Largest |lateral deviation| of the CoG from the reference path (m).
+    pub max_path_deviation_m: f64,
+    /// Speed when the CoG passed the entry of a lane-change course (m/s).
+    pub entry_speed_m_s: Option<f64>,
+    /// Cones touched.
+    pub cone_hits: Vec<ConeHit>,
+    /// Largest simultaneous lift of the two wheels of one side (m).
+    pub max_two_wheel_lift_m: f64,
+    /// Two wheels of one side lifted 50.8 mm or more at once.
+    pub two_wheel_lift: bool,
+    /// The run ended in a rollover.
+    pub rollover: bool,
+    /// Tyre-load range max - min per corner FL, FR, RL, RR (N).
+    pub tyre_load_range_n: [f64; 4],
+    /// ISO 2631-1 Wk-weighted RMS of body vertical acceleration at FL, FR, RL, RR and the
+    /// driver's seat point (m/s^2).
+    pub body_accel_wk_rms_m_s2: [f64; 5],
+    /// Welch PSDs (Hann, 50 % overlap) of body vertical acceleration above FL, FR, RL, RR.
+    #[serde(serialize_with = "psds_in_hz")]
+    pub body_accel_psd: Vec<Psd>,
+    /// Welch PSDs of wheel-centre vertical acceleration FL, FR, RL, RR.
+    #[serde(serialize_with = "psds_in_hz")]
+    pub wheel_accel_psd: Vec<Psd>,
+    /// Handwheel angle (deg) when the lateral acceleration (0.5 s moving average) first reached
+    /// 0.3 g: delta_0.3g of a slowly-increasing-steer run.
+    pub handwheel_at_0_3g_deg: Option<f64>,
+    /// Handwheel amplitude of an open-loop input (deg).
+    pub steering_amplitude_deg: Option<f64>,
+    /// FMVSS 126 measures of a sine-with-dwell run.
+    pub fmvss126: Option<Fmvss126>,
+    /// ISO 7401 measures of a step-steer run.
+    pub step_response: Option<StepResponse>,
+    /// ISO 4138 understeer and roll gradients of a constant-radius run.
+    pub constant_radius: Option<SteadyStateHandling>,
+}
+
+fn max_abs(x: impl Iterator<Item = f64>) -> f64 {
+    x.fold(0.0, |m, v| m.max(v.abs()))
+}
+
+/// Body vertical acceleration (m/s^2) at the point (x, y) of the chassis frame for every sample:
+/// `a_z + alpha_x y - alpha_y x` (small angles), with the angular accelerations by central
+/// differences of the body rates.
+pub fn body_point_accel_m_s2(t: &Telemetry, point: [f64; 2]) -> Vec<f64> {
+    let n = t.states.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            let span = (b - a).max(1) as f64 * t.dt_s;
+            let w0 = t.states[a].angular_velocity_body_rad_s;
+            let w1 = t.states[b].angular_velocity_body_rad_s;
+            let (ax, ay) = ((w1[0] - w0[0]) / span, (w1[1] - w0[1]) / span);
+            t.states[i].acceleration_body_m_s2[2] + ax * point[1] - ay * point[0]
+        })
+        .collect()
+}
+
+/// Welch segment length of the run PSDs (samples).
+const PSD_SEGMENT: usize = 2048;
+
+fn psd(x: &[f64], fs: f64) -> Psd {
+    welch_psd(x, fs, PSD_SEGMENT)
+}
+
+/// The PSDs as `summary.json` writes them: `{ "frequency_hz": [...], "density": [...] }`.
+fn psds_in_hz<S: serde::Serializer>(psds: &[Psd], s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::{SerializeSeq, SerializeStruct};
+    struct InHz<'a>(&'a Psd);
+    impl Serialize for InHz<'_> {
+        fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let mut st = s.serialize_struct("Psd", 2)?;
+            st.serialize_field("frequency_hz", &self.0.frequency)?;
+            st.serialize_field("density", &self.0.density)?;
+            st.end()
+        }
+    }
+    let mut seq = s.serialize_seq(Some(psds.len()))?;
+    for p in psds {
+        seq.serialize_element(&InHz(p))?;
+    }
+    seq.end()
+}
+
+/// Computes the metrics of a run.
+pub fn compute(vehicle: &Vehicle, course: &Course, t: &Telemetry) -> Metrics {
+    let s = &t.states;
+    let g = &vehicle.spec.geometry;
+    let fs = 1.0 / t.dt_s;
+    // Cone hits: a cone inside the body's footprint (length x width, centred between the axles).
+    let half = [0.5 * g.length_m, 0.5 * g.width_m];
+    let centre_offset = 0.5 * (g.cg_to_front_axle_m - g.cg_to_rear_axle_m);
+    let mut cone_hits: Vec<ConeHit> = Vec::new();
+    for st in s {
+        let yaw = st.roll_pitch_yaw_rad[2];
+        let (c, sn) = (yaw.cos(), yaw.sin());
+        let cx = st.position_m[0] + centre_offset * c;
+        let cy = st.position_m[1] + centre_offset * sn;
+        for cone in &course.cones {
+            let (dx, dy) = (cone.x_m - cx, cone.y_m - cy);
+            let (lx, ly) = (c * dx + sn * dy, -sn * dx + c * dy);
+            if lx.abs() <= half[0] && ly.abs() <= half[1] && !cone_hits.iter().any(|h| h.cone == *cone) {
+                cone_hits.push(ConeHit { cone: *cone, t_s: st.t_s });
+            }
+        }
+    }
+    let lift = s
+        .iter()
+        .map(|st| st.corners[0].lift_m.min(st.corners[2].lift_m).max(st.corners[1].lift_m.min(st.corners[3].lift_m)));
+    let max_two_wheel_lift_m = lift.fold(0.0, f64::max);
+    let tyre_load_range_n = std::array::from_fn(|k| {
+        let (lo, hi) = s
+            .iter()
+            .map(|st| st.corners[k].tyre_force_n[2])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        hi - lo
+    });
+    let points = [
+        [g.cg_to_front_axle_m, 0.5 * vehicle.front.track_m],
+        [g.cg_to_front_axle_m, -0.5 * vehicle.front.track_m],
+        [-g.cg_to_rear_axle_m, 0.5 * vehicle.rear.track_m],
+        [-g.cg_to_rear_axle_m, -0.5 * vehicle.rear.track_m],
+        vehicle.seat_point_m(),
+    ];
+    let body: Vec<Vec<f64>> = points.iter().map(|p| body_point_accel_m_s2(t, *p)).collect();
+    let body_accel_wk_rms_m_s2 = std::array::from_fn(|i| rms(&weight_frequency_domain(Weighting::Wk, &body[i], fs)));
+    let wheel: Vec<Vec<f64>> = (0..4).map(|k| s.iter().map(|st| st.corners[k].wheel_accel_z_m_s2).collect()).collect();
+    let deg = f64::to_degrees;
+    Metrics {
+        ending: t.ending,
+        duration_s: s.last().map_or(0.0, |x| x.t_s),
+        max_abs_roll_deg: deg(max_abs(s.iter().map(|x| x.roll_pitch_yaw_rad[0]))),
+        max_abs_roll_rate_deg_s: deg(max_abs(s.iter().map(|x| x.angular_velocity_body_rad_s[0]))),
+        peak_yaw_rate_deg_s: deg(max_abs(s.iter().map(|x| x.angular_velocity_body_rad_s[2]))),
+        rms_yaw_rate_deg_s: deg(rms(&s.iter().map(|x| x.angular_velocity_body_rad_s[2]).collect::<Vec<_>>())),
+        peak_lateral_accel_m_s2: max_abs(s.iter().map(|x| x.acceleration_body_m_s2[1])),
+        max_abs_sideslip_deg: deg(max_abs(s.iter().map(|x| x.sideslip_rad))),
+        max_path_deviation_m: max_abs(t.path_error_m.iter().copied()),
+        entry_speed_m_s: course
+            .entry_x_m
+            .and_then(|x| s.iter().find(|st| st.position_m[0] >= x))
+            .map(|st| st.velocity_body_m_s[0].hypot(st.velocity_body_m_s[1])),
+        cone_hits,
+        max_two_wheel_lift_m,
+        two_wheel_lift: max_two_wheel_lift_m >= TWO_WHEEL_LIFT_M,
+        rollover: t.ending == Ending::Rollover,
+        tyre_load_range_n,
+        body_accel_wk_rms_m_s2,
+        body_accel_psd: body[..4].iter().map(|x| psd(x, fs)).collect(),
+        wheel_accel_psd: wheel.iter().map(|x| psd(x, fs)).collect(),
+        handwheel_at_0_3g_deg: handwheel_at_0_3g(t),
+        steering_amplitude_deg: t.amplitude_rad.map(f64::to_degrees),
+        fmvss126: fmvss126::measure(t),
+        step_response: step_response(t),
+        constant_radius: iso4138::constant_radius(vehicle, course, t),
+    }
+}
+
+impl Metrics {
+    /// The scalar metrics as a JSON object (no PSD arrays).
+    pub fn headline(&self) -> serde_json::Value {
+        serde_json::json!({
+            "max_abs_roll_deg": self.max_abs_roll_deg,
+            "max_abs_roll_rate_deg_s": self.max_abs_roll_rate_deg_s,
+            "peak_yaw_rate_deg_s": self.peak_yaw_rate_deg_s,
+            "rms_yaw_rate_deg_s": self.rms_yaw_rate_deg_s,
+            "peak_lateral_accel_m_s2": self.peak_lateral_accel_m_s2,
+            "cone_hits": self.cone_hits.len(),
+            "max_two_wheel_lift_m": self.max_two_wheel_lift_m,
+            "body_accel_wk_rms_m_s2": self.body_accel_wk_rms_m_s2,
+        })
+    }
+}

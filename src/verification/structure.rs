@@ -1,0 +1,400 @@
+//! The vehicle's rigid-body structure, read from URDF (urdf-rs): chassis, front wheel carriers on
+//! prismatic joints, a solid rear axle with heave and roll, and four wheels on continuous joints.
+//! Force laws and tyres are not URDF's business: they live in the vehicle TOML, and the two files
+//! are cross-checked here (masses, inertias, track, axle positions, suspension axes).
+//!
+//! Expected names (ISO 8855 frames, chassis frame at the sprung centre of gravity):
+//! links `chassis`, `front_{left,right}_carrier`, `front_{left,right}_wheel`, `rear_axle_heave`
+//! (massless), `rear_axle`, `rear_{left,right}_wheel`; joints `front_{left,right}_suspension`
+//! (prismatic, axis positive in compression), `rear_axle_bounce` (prismatic, chassis ->
+//! rear_axle_heave), `rear_axle_roll` (revolute about x, rear_axle_heave -> rear_axle) and
+//! `*_wheel_spin` (continuous about y).
+
+use crate::foundation::error::{Error, Result};
+use crate::foundation::vehicle::Vehicle;
+use std::path::{Path, PathBuf};
+
+/// Mass properties of one rigid body (principal axes aligned with its frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassData {
+    /// Mass (kg).
+    pub mass_kg: f64,
+    /// Principal inertias about x, y, z through the centre of mass (kg m^2).
+    pub inertia_kg_m2: [f64; 3],
+}
+
+/// One front corner.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrontCorner {
+    /// Wheel carrier plus wheel, lumped into the body that slides on the joint.
+    pub carrier: MassData,
+    /// Joint origin in the chassis frame (m): the wheel centre at the design position.
+    pub anchor_m: [f64; 3],
+    /// Unit joint axis in the chassis frame, positive in compression.
+    pub axis: [f64; 3],
+    /// Hard travel limits (m) along the axis (negative = rebound).
+    pub limits_m: [f64; 2],
+    /// Wheel spin inertia (kg m^2).
+    pub spin_inertia_kg_m2: f64,
+}
+
+/// The solid rear axle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RearAxle {
+    /// Axle plus both wheels; inertia about the axle centre.
+    pub body: MassData,
+    /// Axle centre (joint origin) in the chassis frame at the design position (m).
+    pub anchor_m: [f64; 3],
+    /// Heave limits (m).
+    pub heave_limits_m: [f64; 2],
+    /// Roll limits (rad).
+    pub roll_limits_rad: [f64; 2],
+    /// Lateral offsets of the left and right wheel centres from the axle centre (m).
+    pub wheel_y_m: [f64; 2],
+    /// Wheel spin inertia (kg m^2).
+    pub spin_inertia_kg_m2: f64,
+}
+
+/// The structure of a vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Structure {
+    /// The URDF file.
+    pub path: PathBuf,
+    /// Sprung body.
+    pub chassis: MassData,
+    /// Chassis visual box (m): full lengths, and its centre in the chassis frame.
+    pub chassis_box_m: ([f64; 3], [f64; 3]),
+    /// Front left, front right.
+    pub front: [FrontCorner; 2],
+    /// Rear axle.
+    pub rear: RearAxle,
+    /// Wheel radius of the visuals (m).
+    pub wheel_visual_radius_m: f64,
+}
+
+fn link<'a>(path: &Path, robot: &'a urdf_rs::Robot, name: &str) -> Result<&'a urdf_rs::Link> {
+    robot.links.iter().find(|l| l.name == name).ok_or_else(|| Error::input(path, format!("link {name}"), "missing"))
+}
+
+fn joint<'a>(
+    path: &Path,
+    robot: &'a urdf_rs::Robot,
+    name: &str,
+    kind: urdf_rs::JointType,
+    parent: &str,
+    child: &str,
+) -> Result<&'a urdf_rs::Joint> {
+    let j = robot
+        .joints
+        .iter()
+        .find(|j| j.name == name)
+        .ok_or_else(|| Error::input(path, format!("joint {name}"), "missing"))?;
+    if j.joint_type != kind {
+        return Err(Error::input(path, format!("joint {name}"), format!("must be {kind:?}, is {:?}", j.joint_type)));
+    }
+    if j.parent.link != parent || j.child.link != child {
+        return Err(Error::input(
+            path,
+            format!("joint {name}"),
+            format!("must join {parent} -> {child}, joins {} -> {}", j.parent.link, j.child.link),
+        ));
+    }
+    if j.origin.rpy.0.iter().any(|r| r.abs() > 1e-12) {
+        return Err(Error::input(
+            path,
+            format!("joint {name}"),
+            "origin rpy must be zero (frames parallel to the chassis)",
+        ));
+    }
+    Ok(j)
+}
+
+fn mass_data(path: &Path, l: &urdf_rs::Link) -> Result<MassData> {
+    let i = &l.inertial.inertia;
+    let key = format!("link {}: inertial", l.name);
+    for (n, v) in [("mass", l.inertial.mass.value), ("ixx", i.ixx), ("iyy", i.iyy), ("izz", i.izz)] {
+        if !v.is_finite() || v <= 0.0 {
+            return Err(Error::input(path, &key, format!("{n} must be a finite number > 0, got {v}")));
+        }
+    }
+    if [i.ixy, i.ixz, i.iyz].iter().any(|v| v.abs() > 1e-9) {
+        return Err(Error::input(path, &key, "products of inertia must be zero (principal axes along the link frame)"));
+    }
+    if l.inertial.origin.xyz.0.iter().any(|v| v.abs() > 1e-9) {
+        return Err(Error::input(path, &key, "the centre of mass must sit at the link origin"));
+    }
+    Ok(MassData { mass_kg: l.inertial.mass.value, inertia_kg_m2: [i.ixx, i.iyy, i.izz] })
+}
+
+fn unit(path: &Path, name: &str, v: [f64; 3]) -> Result<[f64; 3]> {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if !(n.is_finite() && n > 1e-9) {
+        return Err(Error::input(path, format!("joint {name}: axis"), "must be a non-zero vector"));
+    }
+    Ok([v[0] / n, v[1] / n, v[2] / n])
+}
+
+fn limits(path: &Path, name: &str, j: &urdf_rs::Joint) -> Result<[f64; 2]> {
+    let (lo, hi) = (j.limit.lower, j.limit.upper);
+    if !(lo.is_finite() && hi.is_finite() && lo < 0.0 && hi > 0.0) {
+        return Err(Error::input(
+            path,
+            format!("joint {name}: limit"),
+            format!("needs finite lower < 0 < upper, got [{lo}, {hi}]"),
+        ));
+    }
+    Ok([lo, hi])
+}
+
+impl Structure {
+    /// Reads a URDF file and extracts the structure.
+    pub fn load(path: &Path) -> Result<Structure> {
+        let text = crate::foundation::io::read_text(path)?;
+        let robot = urdf_rs::read_from_string(&text)
+            .map_err(|e| Error::input(path, "document", format!("not valid URDF: {e}")))?;
+        Structure::from_robot(path, &robot)
+    }
+
+    fn from_robot(path: &Path, robot: &urdf_rs::Robot) -> Result<Structure> {
+        use urdf_rs::JointType::{Continuous, Prismatic, Revolute};
+        let chassis_link = link(path, robot, "chassis")?;
+        let chassis = mass_data(path, chassis_link)?;
+        let chassis_box_m = chassis_link
+            .visual
+            .iter()
+            .find_map(|v| match &v.geometry {
+                urdf_rs::Geometry::Box { size } => Some((size.0, v.origin.xyz.0)),
+                _ => None,
+            })
+            .unwrap_or(([4.0, 1.8, 1.4], [0.0; 3]));
+        let mut wheel_radius = 0.3;
+        let mut wheel = |side: &str, axle: &str, parent: &str| -> Result<(MassData, [f64; 3])> {
+            let name = format!("{axle}_{side}_wheel");
+            let l = link(path, robot, &name)?;
+            let m = mass_data(path, l)?;
+            if let Some(r) = l.visual.iter().find_map(|v| match &v.geometry {
+                urdf_rs::Geometry::Cylinder { radius, .. } => Some(*radius),
+                _ => None,
+            }) {
+                wheel_radius = r;
+            }
+            let j = joint(path, robot, &format!("{name}_spin"), Continuous, parent, &name)?;
+            let axis = unit(path, &j.name, j.axis.xyz.0)?;
+            if (axis[1] - 1.0).abs() > 1e-9 {
+                return Err(Error::input(path, format!("joint {}: axis", j.name), "a wheel spins about y (0 1 0)"));
+            }
+            Ok((m, j.origin.xyz.0))
+        };
+        let mut front = Vec::new();
+        for side in ["left", "right"] {
+            let carrier_name = format!("front_{side}_carrier");
+            let carrier = mass_data(path, link(path, robot, &carrier_name)?)?;
+            let (w, offset) = wheel(side, "front", &carrier_name)?;
+            if offset.iter().any(|v| v.abs() > 1e-9) {
+                return Err(Error::input(
+                    path,
+                    format!("joint front_{side}_wheel_spin: origin"),
+                    "the front wheel centre must be the carrier origin",
+                ));
+            }
+            let name = format!("front_{side}_suspension");
+            let j = joint(path, robot, &name, Prismatic, "chassis", &carrier_name)?;
+            front.push(FrontCorner {
+                carrier: MassData {
+                    mass_kg: carrier.mass_kg + w.mass_kg,
+                    inertia_kg_m2: [
+                        carrier.inertia_kg_m2[0] + w.inertia_kg_m2[0],
+                        carrier.inertia_kg_m2[1] + w.inertia_kg_m2[1],
+                        carrier.inertia_kg_m2[2] + w.inertia_kg_m2[2],
+                    ],
+                },
+                anchor_m: j.origin.xyz.0,
+                axis: unit(path, &name, j.axis.xyz.0)?,
+                limits_m: limits(path, &name, j)?,
+                spin_inertia_kg_m2: w.inertia_kg_m2[1],
+            });
+        }
+        let heave_link = link(path, robot, "rear_axle_heave")?;
+        if heave_link.inertial.mass.value != 0.0 {
+            return Err(Error::input(
+                path,
+                "link rear_axle_heave: inertial",
+                "must be massless (it only joins heave and roll)",
+            ));
+        }
+        let bounce = joint(path, robot, "rear_axle_bounce", Prismatic, "chassis", "rear_axle_heave")?;
+        if unit(path, "rear_axle_bounce", bounce.axis.xyz.0)? != [0.0, 0.0, 1.0] {
+            return Err(Error::input(path, "joint rear_axle_bounce: axis", "must be 0 0 1 (heave along chassis z)"));
+        }
+        let roll = joint(path, robot, "rear_axle_roll", Revolute, "rear_axle_heave", "rear_axle")?;
+        if unit(path, "rear_axle_roll", roll.axis.xyz.0)? != [1.0, 0.0, 0.0] || roll.origin.xyz.0 != [0.0; 3] {
+            return Err(Error::input(
+                path,
+                "joint rear_axle_roll",
+                "must roll about x (1 0 0) at the heave link origin",
+            ));
+        }
+        let axle = mass_data(path, link(path, robot, "rear_axle")?)?;
+        let (wl, ol) = wheel("left", "rear", "rear_axle")?;
+        let (wr, or) = wheel("right", "rear", "rear_axle")?;
+        for (o, side) in [(ol, "left"), (or, "right")] {
+            if o[0].abs() > 1e-9 || o[2].abs() > 1e-9 {
+                return Err(Error::input(
+                    path,
+                    format!("joint rear_{side}_wheel_spin: origin"),
+                    "rear wheels sit on the axle line (x = z = 0)",
+                ));
+            }
+        }
+        let wheels_roll =
+            wl.mass_kg * ol[1] * ol[1] + wr.mass_kg * or[1] * or[1] + wl.inertia_kg_m2[0] + wr.inertia_kg_m2[0];
+        let wheels_yaw =
+            wl.mass_kg * ol[1] * ol[1] + wr.mass_kg * or[1] * or[1] + wl.inertia_kg_m2[2] + wr.inertia_kg_m2[2];
+        let rear = RearAxle {
+            body: MassData {
+                mass_kg: axle.mass_kg + wl.mass_kg + wr.mass_kg,
+                inertia_kg_m2: [
+                    axle.inertia_kg_m2[0] + wheels_roll,
+                    axle.inertia_kg_m2[1] + wl.inertia_kg_m2[1] + wr.inertia_kg_m2[1],
+                    axle.inertia_kg_m2[2] + wheels_yaw,
+                ],
+            },
+            anchor_m: bounce.origin.xyz.0,
+            heave_limits_m: limits(path, "rear_axle_bounce", bounce)?,
+            roll_limits_rad: limits(path, "rear_axle_roll", roll)?,
+            wheel_y_m: [ol[1], or[1]],
+            spin_inertia_kg_m2: wl.inertia_kg_m2[1],
+        };
+        Ok(Structure {
+            path: path.to_path_buf(),
+            chassis,
+            chassis_box_m,
+            front: [front[0], front[1]],
+            rear,
+            wheel_visual_radius_m: wheel_radius,
+        })
+    }
+
+    /// Cross-checks the structure against the vehicle TOML: every disagreement is an error naming
+    /// the URDF item, the TOML key and both values.
+    pub fn check_against(&self, v: &Vehicle, front_roll_centre_height_m: f64) -> Result<()> {
+        let p = &self.path;
+        let s = &v.spec;
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-12);
+        let mut checks: Vec<(String, f64, &str, f64, f64)> = vec![
+            ("link chassis: mass".into(), self.chassis.mass_kg, "mass.sprung_kg", s.mass.sprung_kg, 0.005),
+            (
+                "front carriers + wheels: mass".into(),
+                self.front[0].carrier.mass_kg + self.front[1].carrier.mass_kg,
+                "mass.unsprung_front_axle_kg",
+                s.mass.unsprung_front_axle_kg,
+                0.01,
+            ),
+            (
+                "rear axle + wheels: mass".into(),
+                self.rear.body.mass_kg,
+                "mass.unsprung_rear_axle_kg",
+                s.mass.unsprung_rear_axle_kg,
+                0.01,
+            ),
+            (
+                "link chassis: ixx".into(),
+                self.chassis.inertia_kg_m2[0],
+                "inertia.sprung_roll_kg_m2",
+                s.inertia.sprung_roll_kg_m2,
+                0.01,
+            ),
+            (
+                "link chassis: iyy".into(),
+                self.chassis.inertia_kg_m2[1],
+                "inertia.sprung_pitch_kg_m2",
+                s.inertia.sprung_pitch_kg_m2,
+                0.01,
+            ),
+            (
+                "link chassis: izz".into(),
+                self.chassis.inertia_kg_m2[2],
+                "inertia.sprung_yaw_kg_m2",
+                s.inertia.sprung_yaw_kg_m2,
+                0.01,
+            ),
+            (
+                "rear axle + wheels: roll inertia".into(),
+                self.rear.body.inertia_kg_m2[0],
+                "inertia.unsprung_roll_rear_kg_m2",
+                s.inertia.unsprung_roll_rear_kg_m2,
+                0.05,
+            ),
+            (
+                "wheel spin inertia (iyy)".into(),
+                self.rear.spin_inertia_kg_m2,
+                "tyre.spin_inertia_kg_m2",
+                s.tyre.spin_inertia_kg_m2,
+                0.01,
+            ),
+        ];
+        for (i, side) in ["left", "right"].iter().enumerate() {
+            checks.push((
+                format!("joint front_{side}_suspension: origin x"),
+                self.front[i].anchor_m[0],
+                "geometry.cg_to_front_axle_m",
+                s.geometry.cg_to_front_axle_m,
+                0.001,
+            ));
+        }
+        checks.push((
+            "joint rear_axle_bounce: origin x".into(),
+            -self.rear.anchor_m[0],
+            "geometry.cg_to_rear_axle_m",
+            s.geometry.cg_to_rear_axle_m,
+            0.001,
+        ));
+        checks.push((
+            "front wheel centres: track".into(),
+            self.front[0].anchor_m[1] - self.front[1].anchor_m[1],
+            "geometry.track_front_m",
+            s.geometry.track_front_m,
+            0.001,
+        ));
+        checks.push((
+            "rear wheel centres: track".into(),
+            self.rear.wheel_y_m[0] - self.rear.wheel_y_m[1],
+            "geometry.track_rear_m",
+            s.geometry.track_rear_m,
+            0.001,
+        ));
+        for (what, urdf, key, toml, tol) in checks {
+            if rel(urdf, toml).is_nan() || rel(urdf, toml) > tol {
+                return Err(Error::input(
+                    p,
+                    what,
+                    format!(
+                        "{urdf} disagrees with {key} = {toml} in {} (tolerance {} %)",
+                        v.path.display(),
+                        tol * 100.0
+                    ),
+                ));
+            }
+        }
+        // The front axis leans so that the roll centre sits at the given height:
+        // tan(theta) = 2 h_rc / t (contact-patch path normal through the centre line).
+        let t = s.geometry.track_front_m;
+        let theta = (2.0 * front_roll_centre_height_m / t).atan();
+        for (i, side) in ["left", "right"].iter().enumerate() {
+            let a = self.front[i].axis;
+            let sign = if i == 0 { 1.0 } else { -1.0 };
+            let expected = [0.0, sign * theta.sin(), theta.cos()];
+            let dot = a[0] * expected[0] + a[1] * expected[1] + a[2] * expected[2];
+            if dot.clamp(-1.0, 1.0).acos() > 0.5f64.to_radians() {
+                return Err(Error::input(
+                    p,
+                    format!("joint front_{side}_suspension: axis"),
+                    format!(
+                        "{a:?} does not give full_vehicle.front_roll_centre_height_m = {front_roll_centre_height_m} m (expected {expected:.6?})"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
