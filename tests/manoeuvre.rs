@@ -939,6 +939,7 @@ fn the_iso3888_2_search_finds_the_highest_entry_speed_before_the_first_failure()
     for (kmh, pass) in [(best, true), (best + 2.0, false)] {
         let mut one = spec.clone();
         one.speed.search = None;
+        one.criteria.min_passing_entry_kmh = None;
         one.speed.target_kmh = Some(kmh);
         let (course, t) = run(&one, file, &v).unwrap();
         let m = compute(&v, &course, &t);
