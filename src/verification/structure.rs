@@ -278,10 +278,28 @@ impl Structure {
     /// Cross-checks the structure against the vehicle TOML: every disagreement is an error naming
     /// the URDF item, the TOML key and both values.
     pub fn check_against(&self, v: &Vehicle, front_roll_centre_height_m: f64) -> Result<()> {
-        let p = &self.path;
-        let s = &v.spec;
         let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-12);
-        let mut checks: Vec<(String, f64, &str, f64, f64)> = vec![
+        for (what, urdf, key, toml, tol) in self.checks(v) {
+            if rel(urdf, toml).is_nan() || rel(urdf, toml) > tol {
+                return Err(Error::input(
+                    &self.path,
+                    what,
+                    format!(
+                        "{urdf} disagrees with {key} = {toml} in {} (tolerance {} %)",
+                        v.path.display(),
+                        tol * 100.0
+                    ),
+                ));
+            }
+        }
+        self.check_front_axes(v.spec.geometry.track_front_m, front_roll_centre_height_m)
+    }
+
+    /// The quantities the URDF and the TOML both give: (URDF item, URDF value, TOML key, TOML
+    /// value, relative tolerance).
+    fn checks(&self, v: &Vehicle) -> Vec<(String, f64, &'static str, f64, f64)> {
+        let s = &v.spec;
+        let mut checks: Vec<(String, f64, &'static str, f64, f64)> = vec![
             ("link chassis: mass".into(), self.chassis.mass_kg, "mass.sprung_kg", s.mass.sprung_kg, 0.005),
             (
                 "front carriers + wheels: mass".into(),
@@ -363,22 +381,14 @@ impl Structure {
             s.geometry.track_rear_m,
             0.001,
         ));
-        for (what, urdf, key, toml, tol) in checks {
-            if rel(urdf, toml).is_nan() || rel(urdf, toml) > tol {
-                return Err(Error::input(
-                    p,
-                    what,
-                    format!(
-                        "{urdf} disagrees with {key} = {toml} in {} (tolerance {} %)",
-                        v.path.display(),
-                        tol * 100.0
-                    ),
-                ));
-            }
-        }
-        // The front axis leans so that the roll centre sits at the given height:
-        // tan(theta) = 2 h_rc / t (contact-patch path normal through the centre line).
-        let t = s.geometry.track_front_m;
+        checks
+    }
+
+    /// The front suspension axes lean so that the roll centre sits at the given height:
+    /// `tan(theta) = 2 h_rc / t` (contact-patch path normal through the centre line), within
+    /// 0.5 deg.
+    fn check_front_axes(&self, t: f64, front_roll_centre_height_m: f64) -> Result<()> {
+        let p = &self.path;
         let theta = (2.0 * front_roll_centre_height_m / t).atan();
         for (i, side) in ["left", "right"].iter().enumerate() {
             let a = self.front[i].axis;

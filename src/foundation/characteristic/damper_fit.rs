@@ -6,6 +6,7 @@ use crate::foundation::error::{Error, Result};
 use serde::Serialize;
 use std::path::Path;
 
+/// Result of fitting seed eq 16 to a measured damper curve.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ExponentialFit {
     /// A (N).

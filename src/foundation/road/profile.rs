@@ -290,8 +290,24 @@ impl RoadSpec {
                 ),
             ));
         }
-        positive("n_min_cycle_per_m", self.n_min_cycle_per_m)?;
-        positive("n_max_cycle_per_m", self.n_max_cycle_per_m)?;
+        self.validate_band(file, key_prefix)?;
+        let length = (self.samples() - 1) as f64 * self.dx_m;
+        for (i, d) in self.disturbances.iter().enumerate() {
+            d.validate(file, &k(&format!("disturbances[{i}]")), length, self.dx_m)?;
+        }
+        Ok(())
+    }
+
+    /// Checks the spectral band: `0 < n_min < n_max`, `n_min` below the Nyquist frequency, at
+    /// least one spectral line in it.
+    fn validate_band(&self, file: &Path, key_prefix: &str) -> Result<()> {
+        let k = |name: &str| key(key_prefix, name);
+        for (name, v) in [("n_min_cycle_per_m", self.n_min_cycle_per_m), ("n_max_cycle_per_m", self.n_max_cycle_per_m)]
+        {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::input(file, k(name), format!("must be a finite number > 0, got {v}")));
+            }
+        }
         if self.n_min_cycle_per_m >= self.n_max_cycle_per_m {
             return Err(Error::input(
                 file,
@@ -318,10 +334,6 @@ impl RoadSpec {
                     self.line_spacing_cycle_per_m()
                 ),
             ));
-        }
-        let length = (self.samples() - 1) as f64 * self.dx_m;
-        for (i, d) in self.disturbances.iter().enumerate() {
-            d.validate(file, &k(&format!("disturbances[{i}]")), length, self.dx_m)?;
         }
         Ok(())
     }

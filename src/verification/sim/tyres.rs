@@ -90,7 +90,7 @@ impl Simulation {
             // TYRESIDE does: ply steer and conicity then cancel across the axle.
             let f = if !tyres.horizontal_forces {
                 TyreForces { fx_n: 0.0, fy_n: 0.0 }
-            } else if k % 2 == 0 {
+            } else if k.is_multiple_of(2) {
                 tyres.model.combined(w.slip.kappa, w.slip.alpha_rad, fz, camber)
             } else {
                 let m = tyres.model.combined(w.slip.kappa, -w.slip.alpha_rad, fz, -camber);

@@ -1,0 +1,154 @@
+//! The crate's architecture, held by reading its sources: the layering rules of `src/lib.rs`
+//! (`foundation <- {seed, verification} <- report <- pipeline <- cli`; the seed and verification
+//! halves never import each other) and no import circle between the second-level modules
+//! (`verification::manoeuvre`, `verification::metrics`, ...).
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// Every `.rs` file under `dir`.
+fn sources(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(sources(&p));
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The module path of a source file below `src/`: `src/verification/metrics/iso7401.rs` ->
+/// `["verification", "metrics", "iso7401"]`.
+fn module_of(file: &Path) -> Vec<String> {
+    let rel = file.strip_prefix("src").unwrap();
+    let mut parts: Vec<String> = rel.iter().map(|s| s.to_string_lossy().to_string()).collect();
+    let last = parts.pop().unwrap();
+    let stem = last.trim_end_matches(".rs");
+    if stem != "mod" && stem != "lib" {
+        parts.push(stem.to_string());
+    }
+    parts
+}
+
+/// Every `crate::a::b...` path a file names (in code, not in comments), as its segments.
+fn crate_paths(text: &str) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    for line in text.lines() {
+        let code = line.split("//").next().unwrap_or("");
+        let mut rest = code;
+        while let Some(i) = rest.find("crate::") {
+            let tail = &rest[i + "crate::".len()..];
+            let path: String = tail.chars().take_while(|c| c.is_alphanumeric() || *c == '_' || *c == ':').collect();
+            out.push(path.split("::").filter(|s| !s.is_empty()).map(str::to_string).collect());
+            rest = &tail[path.len()..];
+        }
+    }
+    out
+}
+
+/// Which top-level layers a layer may import.
+fn allowed(layer: &str) -> &'static [&'static str] {
+    match layer {
+        "foundation" => &["foundation"],
+        "seed" => &["foundation", "seed"],
+        "verification" => &["foundation", "verification"],
+        "report" => &["foundation", "seed", "verification", "report"],
+        "pipeline" => &["foundation", "seed", "verification", "report", "pipeline"],
+        _ => &[],
+    }
+}
+
+#[test]
+fn layers_import_only_downwards_and_the_halves_never_meet() {
+    let mut violations = Vec::new();
+    for file in sources(Path::new("src")) {
+        let module = module_of(&file);
+        let Some(layer) = module.first() else { continue };
+        if layer == "cli" || layer == "main" {
+            continue;
+        }
+        let text = std::fs::read_to_string(&file).unwrap();
+        for path in crate_paths(&text) {
+            let Some(target) = path.first() else { continue };
+            if target == "Error" || target == "Result" {
+                continue;
+            }
+            if !allowed(layer).contains(&target.as_str()) {
+                violations.push(format!("{}: crate::{}", file.display(), path.join("::")));
+            }
+        }
+    }
+    assert!(violations.is_empty(), "imports against the layering:\n{}", violations.join("\n"));
+}
+
+#[test]
+fn the_binary_reaches_the_library_only_through_its_public_api() {
+    // The command line parses, calls the library and prints: it names no private module path.
+    for file in sources(Path::new("src/cli")).into_iter().chain([PathBuf::from("src/main.rs")]) {
+        let text = std::fs::read_to_string(&file).unwrap();
+        assert!(crate_paths(&text).is_empty(), "{} uses crate:: paths", file.display());
+    }
+}
+
+#[test]
+fn no_import_circle_between_second_level_modules() {
+    // Nodes: `layer::module` (e.g. `verification::metrics`); edges: a file of one naming a path
+    // into another.
+    let mut edges: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for file in sources(Path::new("src")) {
+        let module = module_of(&file);
+        if module.is_empty() || module[0] == "cli" || module[0] == "main" {
+            continue;
+        }
+        let from = module.iter().take(2).cloned().collect::<Vec<_>>().join("::");
+        let text = std::fs::read_to_string(&file).unwrap();
+        for path in crate_paths(&text) {
+            if path.len() < 2 || path[0] == "Error" || path[0] == "Result" {
+                continue;
+            }
+            let to = path[..2].join("::");
+            if to != from {
+                edges.entry(from.clone()).or_default().insert(to);
+            }
+        }
+    }
+    // Depth-first search for a back edge.
+    fn visit(
+        n: &str,
+        edges: &BTreeMap<String, BTreeSet<String>>,
+        state: &mut BTreeMap<String, u8>,
+        stack: &mut Vec<String>,
+    ) -> Option<Vec<String>> {
+        match state.get(n) {
+            Some(2) => return None,
+            Some(1) => {
+                let i = stack.iter().position(|x| x == n).unwrap();
+                let mut cycle = stack[i..].to_vec();
+                cycle.push(n.to_string());
+                return Some(cycle);
+            }
+            _ => {}
+        }
+        state.insert(n.to_string(), 1);
+        stack.push(n.to_string());
+        for m in edges.get(n).into_iter().flatten() {
+            if let Some(c) = visit(m, edges, state, stack) {
+                return Some(c);
+            }
+        }
+        stack.pop();
+        state.insert(n.to_string(), 2);
+        None
+    }
+    let mut state = BTreeMap::new();
+    for n in edges.keys() {
+        let cycle = visit(n, &edges, &mut state, &mut Vec::new());
+        assert!(cycle.is_none(), "import circle: {}", cycle.unwrap().join(" -> "));
+    }
+    // The rule is not empty: the verification half's modules do depend on each other.
+    assert!(edges["verification::procedure"].contains("verification::manoeuvre"));
+}
