@@ -1112,6 +1112,7 @@ fn fmvss126_measures_match_a_synthetic_run_worked_by_hand() {
         cones: vec![],
         start_m: [0.0, 0.0],
         entry_x_m: None,
+        end_x_m: None,
     };
     let f = compute(&van(), &course, &t).fmvss126.expect("the measures are taken");
     let rel = |a: f64, b: f64| (a / b - 1.0).abs();
@@ -1164,6 +1165,7 @@ fn cone_hits_follow_the_body_footprint_placed_by_hand() {
         cones: cones.clone(),
         start_m: [0.0, 0.0],
         entry_x_m: None,
+        end_x_m: None,
     };
     let hits = compute(&v, &course, &t).cone_hits;
     for (cone, &(_, _, inside)) in cones.iter().zip(&body) {

@@ -199,12 +199,15 @@ fn of<'a>(chunks: &'a [Chunk], entity: &str) -> Vec<&'a Chunk> {
     chunks.iter().filter(|c| c.entity_path().to_string() == entity).collect()
 }
 
-/// A CSV file's header and rows of numbers.
+/// A CSV file's header and rows of numbers (the last column, `reason`, is text: left out).
 fn csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
-    (header, lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect())
+    let mut header: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
+    assert_eq!(header.pop().as_deref(), Some("reason"));
+    let n = header.len();
+    let rows = lines.map(|l| l.split(',').take(n).map(|v| v.parse().unwrap_or(f64::NAN)).collect()).collect();
+    (header, rows)
 }
 
 /// The scalars of an entity, in order, with their `timeline` values.

@@ -28,6 +28,14 @@ pub fn run(a: Args) -> Result<()> {
         return Err(Error::input(&a.accel, "rows", format!("{} samples are too few (need 16 or more)", accel.len())));
     }
     let r = assess(weighting, accel, 1.0 / dt);
+    if ![r.a_w, r.a_rms, r.vdv, r.crest_factor].iter().all(|x| x.is_finite()) {
+        let peak = accel.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+        return Err(Error::input(
+            &a.accel,
+            "a_m_s2",
+            format!("accelerations up to {peak:e} m/s^2 overflow the weighting (give them in m/s^2)"),
+        ));
+    }
     if a.json {
         super::print_json(&serde_json::to_value(&r).expect("report serialises"));
     } else {

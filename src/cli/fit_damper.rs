@@ -34,6 +34,9 @@ pub fn run(a: Args) -> Result<()> {
         a.data.display()
     );
     ridelab::foundation::io::write_text(&a.out, &text)?;
+    for w in fit.warnings() {
+        eprintln!("warning: {}: {w}", a.data.display());
+    }
     if a.json {
         super::print_json(&serde_json::to_value(&fit).expect("fit serialises"));
     } else {
@@ -43,8 +46,8 @@ pub fn run(a: Args) -> Result<()> {
             fit.a_n, fit.k_s_per_m, fit.b_n, fit.q_s_per_m
         );
         println!(
-            "R^2 = {:.5}, max |error| = {:.1} N, RMS error = {:.1} N",
-            fit.r_squared, fit.max_abs_error_n, fit.rms_error_n
+            "R^2 = {:.5}, max |error| = {:.1} N, RMS error = {:.1} N, conditioning max(|A|, |B|) / max |F| = {:.1}",
+            fit.r_squared, fit.max_abs_error_n, fit.rms_error_n, fit.cancellation
         );
         println!("wrote {}", a.out.display());
     }

@@ -1,8 +1,6 @@
 //! `ridelab inspect`: statics, ride frequencies, roll stiffness and understeer of a vehicle.
 
 use ridelab::Result;
-use ridelab::foundation::curves::CurvesFile;
-use ridelab::foundation::vehicle::Vehicle;
 use ridelab::verification::sim::CORNERS;
 use std::path::PathBuf;
 
@@ -21,10 +19,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let mut vehicle = Vehicle::load(&a.vehicle)?;
-    if let Some(c) = &a.curves {
-        vehicle = CurvesFile::load(c)?.apply(&vehicle);
-    }
+    let vehicle = ridelab::pipeline::vehicle_with_curves(&a.vehicle, a.curves.as_deref())?;
     let r = ridelab::verification::inspect::inspect(&vehicle)?;
     if a.json {
         super::print_json(&serde_json::to_value(&r).expect("inspection serialises"));

@@ -31,7 +31,7 @@ pub struct ProblemArgs {
     /// Road seed [default: 7].
     #[arg(long)]
     seed: Option<u64>,
-    /// Simulated time including the transient (s) [default: 10].
+    /// Simulated time including the transient (s; 1 to 1000) [default: 10].
     #[arg(long)]
     duration_s: Option<f64>,
     /// Initial transient dropped from the indices (s) [default: 1].
@@ -126,7 +126,13 @@ impl ProblemArgs {
             p.constraints.min_damper_force_1ms_n = Some(lo);
             p.constraints.max_damper_force_1ms_n = Some(hi);
         }
-        p.validate(cl)?;
+        // A key of the problem is a flag here: `duration_s` is `--duration-s`.
+        p.validate(cl).map_err(|e| match e {
+            Error::Input { key, reason, .. } if !key.contains('.') => {
+                Error::input(format!("--{}", key.replace('_', "-").split('[').next().unwrap_or("")), key, reason)
+            }
+            other => other,
+        })?;
         Ok(p)
     }
 }
@@ -146,7 +152,7 @@ pub struct OptimiseArgs {
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
-    /// Largest number of SLSQP iterations.
+    /// Largest number of SLSQP iterations (1 to 1000).
     #[arg(long, default_value_t = 100)]
     max_iterations: usize,
     /// Skip the Rerun recording (recording.rrd).
@@ -165,7 +171,7 @@ pub struct GridArgs {
     /// Axle [default: front for quarter, rear for half].
     #[arg(long, value_enum)]
     axle: Option<AxleArg>,
-    /// Grid points per axis.
+    /// Grid points per axis (2 to 201).
     #[arg(long, default_value_t = 41)]
     n: usize,
     /// Output directory.
@@ -187,7 +193,7 @@ pub struct StudyArgs {
     /// Output directory.
     #[arg(long, default_value = "study")]
     out: PathBuf,
-    /// Grid points per axis of the cross-check maps.
+    /// Grid points per axis of the cross-check maps (2 to 201).
     #[arg(long, default_value_t = 41)]
     n: usize,
     /// Print the summary as JSON.

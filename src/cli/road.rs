@@ -18,7 +18,7 @@ pub struct Args {
     /// Robson waviness w.
     #[arg(long, default_value_t = 2.5, requires = "robson_c")]
     waviness: f64,
-    /// Profile length (m).
+    /// Profile length (m; at most 2e7 samples of --dx).
     #[arg(long, default_value_t = 2000.0)]
     length: f64,
     /// Sample spacing (m).
@@ -58,6 +58,19 @@ pub fn run(a: Args) -> Result<()> {
         n_max_cycle_per_m: a.n_max,
         disturbances: Vec::new(),
     };
+    let samples = (a.length / a.dx).floor() + 1.0;
+    if a.length.is_finite() && a.dx > 0.0 && samples > ridelab::foundation::road::MAX_SAMPLES {
+        return Err(Error::input(
+            "--length",
+            "length",
+            format!(
+                "{} m at --dx {} m is {samples:.0} samples, above the limit of {:.0}",
+                a.length,
+                a.dx,
+                ridelab::foundation::road::MAX_SAMPLES
+            ),
+        ));
+    }
     spec.validate(std::path::Path::new("command line"), "road")?;
     let profile = Profile::synthesize(&spec);
     ridelab::foundation::io::write_text(&a.out, &profile.to_csv())?;

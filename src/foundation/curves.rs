@@ -127,6 +127,55 @@ impl CurvesFile {
         }
     }
 
+    /// Checks that this file (read from `path`) belongs to `vehicle`: each axle's `model` is
+    /// `quarter` or `half` (the lumped model that chose its scales), and its curves are
+    /// `vehicle`'s base curves scaled by its scales (to 1e-9 relative), so a file written for
+    /// another vehicle, a swapped axle or an edited curve is refused; the file's `vehicle`, when it
+    /// names a file that exists, is the same file. The scales are what is applied.
+    pub fn check_against(&self, path: &Path, vehicle: &Vehicle) -> Result<()> {
+        if let (Ok(a), Ok(b)) = (Path::new(&self.vehicle).canonicalize(), vehicle.path.canonicalize()) {
+            if a != b {
+                return Err(Error::input(
+                    path,
+                    "vehicle",
+                    format!("written for {}, not for {}", self.vehicle, vehicle.path.display()),
+                ));
+            }
+        }
+        for (name, axle, base) in
+            [("front", &self.front, &vehicle.spec.front), ("rear", &self.rear, &vehicle.spec.rear)]
+        {
+            let Some(a) = axle else { continue };
+            if a.model != "quarter" && a.model != "half" {
+                return Err(Error::input(
+                    path,
+                    format!("{name}.model"),
+                    format!(
+                        "must be \"quarter\" or \"half\" (the lumped model that chose the scales), got {:?}",
+                        a.model
+                    ),
+                ));
+            }
+            let scaled = AxleCurves::new(&a.model, base, a.scales(), a.objective_initial, a.objective_final);
+            for (part, got, want, scale) in [
+                ("spring", to_json(&a.spring), to_json(&scaled.spring), a.spring_scale),
+                ("damper", to_json(&a.damper), to_json(&scaled.damper), a.damper_scale),
+            ] {
+                if !nearly_equal(&got, &want) {
+                    return Err(Error::input(
+                        path,
+                        format!("{name}.{part}"),
+                        format!(
+                            "is not the {name} {part} of {} scaled by {scale} (an edited curve, a swapped axle or another vehicle's file)",
+                            vehicle.path.display()
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// `vehicle` with the scales of every axle in this file applied.
     pub fn apply(&self, vehicle: &Vehicle) -> Vehicle {
         let mut v = vehicle.clone();
@@ -137,5 +186,25 @@ impl CurvesFile {
             v = v.with_scales(AxlePosition::Rear, r.scales());
         }
         v
+    }
+}
+
+fn to_json<T: Serialize>(v: &T) -> serde_json::Value {
+    serde_json::to_value(v).expect("curves serialise")
+}
+
+/// Equal structure, equal strings, numbers equal to 1e-9 relative.
+fn nearly_equal(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
+            (x - y).abs() <= 1e-9 * x.abs().max(y.abs()).max(1e-12)
+        }
+        (Value::Array(x), Value::Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(x, y)| nearly_equal(x, y)),
+        (Value::Object(x), Value::Object(y)) => {
+            x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| nearly_equal(v, w)))
+        }
+        _ => a == b,
     }
 }

@@ -4,19 +4,94 @@
 use crate::foundation::error::{Error, Result};
 use serde::de::DeserializeOwned;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// Reads a whole file into a string.
+/// Reads a whole file into a string, without the UTF-8 byte-order mark some editors put first.
 pub fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::read(path, e))
+    let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
+    })
 }
 
-/// Writes a whole file, creating parent directories.
+/// Writes a whole file, creating parent directories. The text goes to `<path>.partial` first and
+/// is renamed into place, so `path` holds the old file or the whole new one, never a part.
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| Error::write(dir, e))?;
     }
-    std::fs::write(path, text).map_err(|e| Error::write(path, e))
+    let mut partial = path.as_os_str().to_owned();
+    partial.push(".partial");
+    let partial = PathBuf::from(partial);
+    std::fs::write(&partial, text).map_err(|e| Error::write(path, e))?;
+    std::fs::rename(&partial, path).map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        Error::write(path, e)
+    })
+}
+
+/// An output directory that holds a complete result or none: a command writes into a staging
+/// directory beside the target (`<out>.partial-<pid>`), and [`StagedDir::commit`] moves each of
+/// its entries into the target, replacing the entry of the same name (other files in the target
+/// are left alone). Dropped without a commit, after a failure midway, the staging directory is
+/// removed and the target is as it was.
+#[derive(Debug)]
+pub struct StagedDir {
+    target: PathBuf,
+    staging: PathBuf,
+    committed: bool,
+}
+
+impl StagedDir {
+    /// Stages output for the directory `target`.
+    pub fn new(target: &Path) -> Result<StagedDir> {
+        if target.exists() && !target.is_dir() {
+            return Err(Error::input(target, "out", "exists and is not a directory"));
+        }
+        let name = target.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().to_string());
+        let parent = target.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&staging);
+        std::fs::create_dir_all(&staging).map_err(|e| Error::write(&staging, e))?;
+        Ok(StagedDir { target: target.to_path_buf(), staging, committed: false })
+    }
+
+    /// Where to write now.
+    pub fn path(&self) -> &Path {
+        &self.staging
+    }
+
+    /// Where the result will be.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Moves the staged result into the target.
+    pub fn commit(mut self) -> Result<()> {
+        std::fs::create_dir_all(&self.target).map_err(|e| Error::write(&self.target, e))?;
+        let entries = std::fs::read_dir(&self.staging).map_err(|e| Error::read(&self.staging, e))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| Error::read(&self.staging, e))?;
+            let to = self.target.join(entry.file_name());
+            if to.is_dir() {
+                std::fs::remove_dir_all(&to).map_err(|e| Error::write(&to, e))?;
+            } else if to.exists() {
+                std::fs::remove_file(&to).map_err(|e| Error::write(&to, e))?;
+            }
+            std::fs::rename(entry.path(), &to).map_err(|e| Error::write(&to, e))?;
+        }
+        self.committed = true;
+        std::fs::remove_dir_all(&self.staging).map_err(|e| Error::write(&self.staging, e))
+    }
+}
+
+impl Drop for StagedDir {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.staging);
+        }
+    }
 }
 
 /// Parses TOML text into `T`; an error names the dotted key path (`front.spring.rate_n_per_m`)
@@ -141,7 +216,21 @@ impl Table {
 /// Formats rows of numbers as CSV with a header. Numbers use Rust's shortest round-trip form, so
 /// the same values always give the same bytes.
 pub fn csv_string(header: &[&str], columns: &[&[f64]]) -> String {
+    csv_with_notes(header, columns, None)
+}
+
+/// [`csv_string`] with a last text column `name` of `notes` (quoted when they hold a comma or a
+/// quote); non-finite numbers are written as empty cells, so a row whose values could not be
+/// computed says why in its note instead of holding NaN.
+pub fn csv_string_with_notes(header: &[&str], columns: &[&[f64]], name: &str, notes: &[&str]) -> String {
+    csv_with_notes(header, columns, Some((name, notes)))
+}
+
+fn csv_with_notes(header: &[&str], columns: &[&[f64]], notes: Option<(&str, &[&str])>) -> String {
     let mut s = header.join(",");
+    if let Some((name, _)) = notes {
+        let _ = write!(s, ",{name}");
+    }
     s.push('\n');
     let n = columns.first().map_or(0, |c| c.len());
     for i in 0..n {
@@ -149,7 +238,17 @@ pub fn csv_string(header: &[&str], columns: &[&[f64]]) -> String {
             if j > 0 {
                 s.push(',');
             }
-            let _ = write!(s, "{}", c[i]);
+            if notes.is_none() || c[i].is_finite() {
+                let _ = write!(s, "{}", c[i]);
+            }
+        }
+        if let Some((_, notes)) = notes {
+            let note = notes.get(i).copied().unwrap_or("");
+            if note.contains([',', '"']) {
+                let _ = write!(s, ",\"{}\"", note.replace('"', "\"\""));
+            } else {
+                let _ = write!(s, ",{note}");
+            }
         }
         s.push('\n');
     }

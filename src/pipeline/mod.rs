@@ -13,11 +13,16 @@ use crate::foundation::error::Result;
 use crate::foundation::vehicle::Vehicle;
 use std::path::Path;
 
-/// The vehicle file `vehicle`, with the optimised curves `curves` applied when given.
+/// The vehicle file `vehicle`, with the optimised curves `curves` applied when given (checked
+/// against the vehicle first: [`CurvesFile::check_against`]).
 pub fn vehicle_with_curves(vehicle: &Path, curves: Option<&Path>) -> Result<Vehicle> {
     let v = Vehicle::load(vehicle)?;
     Ok(match curves {
-        Some(c) => CurvesFile::load(c)?.apply(&v),
+        Some(c) => {
+            let curves = CurvesFile::load(c)?;
+            curves.check_against(c, &v)?;
+            curves.apply(&v)
+        }
         None => v,
     })
 }

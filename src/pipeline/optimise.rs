@@ -2,6 +2,7 @@
 //! with its outputs.
 
 use crate::foundation::error::Result;
+use crate::foundation::io::StagedDir;
 use crate::foundation::progress::Progress;
 use crate::foundation::vehicle::Vehicle;
 use crate::report::recording::write_history_recording;
@@ -34,11 +35,14 @@ pub fn optimise(
     let vehicle = Vehicle::load(vehicle_path)?;
     let objective = Objective::new(&vehicle, problem)?;
     let optimum = slsqp(&objective, max_iterations, "SLSQP", progress)?;
-    write_optimisation(out, &vehicle, &objective, &optimum)?;
+    let staged = StagedDir::new(out)?;
+    write_optimisation(staged.path(), &vehicle, &objective, &optimum)?;
     if record {
         let model = objective.problem.model;
-        write_history_recording(&out.join("recording.rrd"), "ridelab optimise", model, Some(&optimum), None)?;
+        let path = staged.path().join("recording.rrd");
+        write_history_recording(&path, "ridelab optimise", model, Some(&optimum), None)?;
     }
+    staged.commit()?;
     Ok(Optimisation { vehicle, objective, optimum })
 }
 
@@ -55,10 +59,12 @@ pub fn grid(
     let vehicle = Vehicle::load(vehicle_path)?;
     let objective = Objective::new(&vehicle, problem)?;
     let map = grid_map(&objective, n, "grid", progress)?;
-    write_grid(out, &map, None)?;
+    let staged = StagedDir::new(out)?;
+    write_grid(staged.path(), &map, None)?;
     if record {
         let model = objective.problem.model;
-        write_history_recording(&out.join("recording.rrd"), "ridelab grid", model, None, Some(&map))?;
+        write_history_recording(&staged.path().join("recording.rrd"), "ridelab grid", model, None, Some(&map))?;
     }
+    staged.commit()?;
     Ok((objective, map))
 }

@@ -1,7 +1,9 @@
 //! `ridelab run`: a manoeuvre file's plan with the full vehicle, every run written as it
-//! finishes ([`RunWriter`]), then the plan's `summary.json`.
+//! finishes ([`RunWriter`]), then the plan's `summary.json`; all of it staged and moved into the
+//! output directory only when complete.
 
 use crate::foundation::error::Result;
+use crate::foundation::io::StagedDir;
 use crate::report::run::{RunWriter, default_out};
 use crate::verification::manoeuvre::Manoeuvre;
 use crate::verification::procedure::{Outcome, execute};
@@ -43,8 +45,10 @@ pub fn run(req: &RunRequest) -> Result<RunReport> {
     let inputs = serde_json::json!({
         "manoeuvre": req.manoeuvre, "vehicle": req.vehicle, "curves": req.curves, "spec": m.spec,
     });
-    let mut writer = RunWriter::new(&m, &vehicle, &out, req.telemetry_rate_hz, req.record, inputs)?;
+    let staged = StagedDir::new(&out)?;
+    let mut writer = RunWriter::new(&m, &vehicle, staged.path(), req.telemetry_rate_hz, req.record, inputs)?;
     let outcome = execute(&m, &vehicle, &mut writer)?;
     writer.finish(&outcome, started.elapsed().as_secs_f64())?;
+    staged.commit()?;
     Ok(RunReport { manoeuvre: m, outcome, out })
 }

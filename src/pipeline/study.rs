@@ -3,7 +3,7 @@
 //! optimised curves in the full vehicle (seed section 5.3) when the vehicle file describes one.
 
 use crate::foundation::error::Result;
-use crate::foundation::io::write_text;
+use crate::foundation::io::{StagedDir, write_text};
 use crate::foundation::progress::Progress;
 use crate::foundation::vehicle::Vehicle;
 use crate::report::study::{axle_json, write_study};
@@ -23,7 +23,7 @@ pub struct StudyReport {
 }
 
 /// Runs the study of the vehicle file `vehicle_path` on `problems` (quarter car, half car) with
-/// `n` x `n` grids, writing everything into `out`.
+/// `n` x `n` grids, writing everything into `out` (staged: complete or not at all).
 pub fn study(
     vehicle_path: &Path,
     problems: [Problem; 2],
@@ -33,7 +33,9 @@ pub fn study(
 ) -> Result<StudyReport> {
     let vehicle = Vehicle::load(vehicle_path)?;
     let study = crate::seed::study::run(&vehicle, problems, n, progress)?;
-    write_study(out, &vehicle, &study)?;
+    let staged = StagedDir::new(out)?;
+    let dir = staged.path();
+    write_study(dir, &vehicle, &study)?;
     let mut summary = serde_json::Map::new();
     for a in &study.axles {
         summary.insert(a.axle().name().to_string(), axle_json(a));
@@ -42,7 +44,7 @@ pub fn study(
     let comparisons = if vehicle.spec.full_vehicle.is_some() {
         let comparisons = compare(&vehicle, &study.curves, &default_manoeuvres())?;
         crate::report::verify::write_all(
-            &out.join("verify"),
+            &dir.join("verify"),
             (vehicle_path, &vehicle),
             (&curves_path, &study.curves),
             &comparisons,
@@ -60,6 +62,7 @@ pub fn study(
         None
     };
     let summary = serde_json::Value::Object(summary);
-    write_text(&out.join("summary.json"), &serde_json::to_string_pretty(&summary).expect("JSON"))?;
+    write_text(&dir.join("summary.json"), &serde_json::to_string_pretty(&summary).expect("JSON"))?;
+    staged.commit()?;
     Ok(StudyReport { study, comparisons, summary })
 }

@@ -11,8 +11,11 @@ use std::path::{Path, PathBuf};
 pub fn verify(vehicle_path: &Path, curves_path: &Path, manoeuvres: &[PathBuf], out: &Path) -> Result<Vec<Comparison>> {
     let vehicle = Vehicle::load(vehicle_path)?;
     let curves = CurvesFile::load(curves_path)?;
+    curves.check_against(curves_path, &vehicle)?;
     let manoeuvres = if manoeuvres.is_empty() { default_manoeuvres() } else { manoeuvres.to_vec() };
     let comparisons = compare(&vehicle, &curves, &manoeuvres)?;
-    crate::report::verify::write_all(out, (vehicle_path, &vehicle), (curves_path, &curves), &comparisons)?;
+    let staged = crate::foundation::io::StagedDir::new(out)?;
+    crate::report::verify::write_all(staged.path(), (vehicle_path, &vehicle), (curves_path, &curves), &comparisons)?;
+    staged.commit()?;
     Ok(comparisons)
 }

@@ -4,7 +4,7 @@
 use crate::foundation::characteristic::Scales;
 use crate::foundation::curves::CurvesFile;
 use crate::foundation::error::Result;
-use crate::foundation::io::{csv_string, write_text};
+use crate::foundation::io::{csv_string_with_notes, write_text};
 use crate::foundation::vehicle::Vehicle;
 use crate::report::plot::{Axes, Series, heat_map, line_plot};
 use crate::report::recording::write_history_recording;
@@ -24,9 +24,10 @@ pub fn write_history(dir: &Path, opt: &Optimum) -> Result<()> {
     let i1 = col(&|r| r.eval.indices.body_accel_wrms_m_s2);
     let i2 = col(&|r| r.eval.indices.tyre_force_range_n);
     let i3 = col(&|r| r.eval.indices.roll_rms_rad);
-    let obj = col(&|r| r.eval.objective);
+    let obj = col(&|r| if r.eval.failure.is_some() { f64::NAN } else { r.eval.objective });
     let viol = col(&|r| r.eval.constraint_violation);
-    let text = csv_string(
+    let notes: Vec<&str> = opt.history.iter().map(|r| r.eval.failure.map_or("", |f| f.reason())).collect();
+    let text = csv_string_with_notes(
         &[
             "evaluation",
             "iteration",
@@ -39,6 +40,8 @@ pub fn write_history(dir: &Path, opt: &Optimum) -> Result<()> {
             "constraint_violation",
         ],
         &[&evaluation, &iteration, &spring, &damper, &i1, &i2, &i3, &obj, &viol],
+        "reason",
+        &notes,
     );
     write_text(&dir.join("history.csv"), &text)?;
     // Figures from the iterates only (seed Figs 10-13, 18-21).
@@ -127,7 +130,8 @@ pub fn write_curve_figures(dir: &Path, vehicle: &Vehicle, objective: &Objective,
 /// path and end point when given.
 pub fn write_grid(dir: &Path, map: &GridMap, optimum: Option<&Optimum>) -> Result<()> {
     let col = |f: &dyn Fn(&Evaluation) -> f64| -> Vec<f64> { map.cells.iter().map(f).collect() };
-    let text = csv_string(
+    let notes: Vec<&str> = map.cells.iter().map(|e| e.failure.map_or("", |f| f.reason())).collect();
+    let text = csv_string_with_notes(
         &[
             "spring_scale",
             "damper_scale",
@@ -143,9 +147,11 @@ pub fn write_grid(dir: &Path, map: &GridMap, optimum: Option<&Optimum>) -> Resul
             &col(&|e| e.indices.body_accel_wrms_m_s2),
             &col(&|e| e.indices.tyre_force_range_n),
             &col(&|e| e.indices.roll_rms_rad),
-            &col(&|e| e.objective),
+            &col(&|e| if e.failure.is_some() { f64::NAN } else { e.objective }),
             &col(&|e| e.constraint_violation),
         ],
+        "reason",
+        &notes,
     );
     write_text(&dir.join("grid.csv"), &text)?;
     let values: Vec<f64> = map.cells.iter().map(|e| if e.is_feasible() { e.objective } else { f64::NAN }).collect();

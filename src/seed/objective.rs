@@ -12,6 +12,9 @@ use crate::foundation::vehicle::{AxlePosition, GRAVITY_M_S2, Vehicle};
 use crate::seed::lumped::{HalfCar, Integrator, LumpedModel, QuarterCar, RideResponse, RideSample, RoadInput};
 use serde::{Deserialize, Serialize};
 
+/// Longest simulated record of one objective evaluation (s).
+pub const MAX_DURATION_S: f64 = 1000.0;
+
 /// Which lumped model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -119,14 +122,17 @@ impl Problem {
 
     /// Checks the problem; `origin` names where it came from (a file or `command line`).
     pub fn validate(&self, origin: &std::path::Path) -> Result<()> {
-        use crate::foundation::error::{check_positive, check_range};
-        self.road.validate(origin, "road")?;
+        use crate::foundation::error::check_range;
+        check_range(origin, "duration_s", self.duration_s, 1.0, MAX_DURATION_S)?;
         check_range(origin, "speed_m_s", self.speed_m_s, 0.1, 100.0)?;
         check_range(origin, "dt_s", self.dt_s, 1e-5, 2e-3)?;
-        check_positive(origin, "duration_s", self.duration_s)?;
+        self.road.validate(origin, "road")?;
         check_range(origin, "transient_s", self.transient_s, 0.0, self.duration_s * 0.9)?;
         for (i, w) in self.weights.iter().enumerate() {
             check_range(origin, &format!("weights[{i}]"), *w, 0.0, 1e9)?;
+        }
+        if self.weights.iter().all(|w| *w == 0.0) {
+            return Err(Error::input(origin, "weights", "are all 0: every design would have the objective 0"));
         }
         for (key, (lo, hi)) in [("spring_bounds", self.spring_bounds), ("damper_bounds", self.damper_bounds)] {
             check_range(origin, key, lo, 1e-3, 100.0)?;
@@ -172,12 +178,38 @@ pub struct Evaluation {
     pub objective: f64,
     /// Constraint values g_i (feasible when all <= 0).
     pub constraint_violation: f64,
+    /// Why the design could not be evaluated; `None` when it was. A failed design is infeasible,
+    /// its indices are NaN and its objective [`FAILED_OBJECTIVE`], so SLSQP steers away.
+    pub failure: Option<Failure>,
 }
 
+/// Why a design could not be evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Failure {
+    /// The lumped model's state left finite values.
+    NotSimulable,
+}
+
+impl Failure {
+    /// The reason in words, with its likely causes.
+    pub fn reason(self) -> &'static str {
+        match self {
+            Failure::NotSimulable => {
+                "not simulable: the model's state became non-finite (a spring too soft for its load, or a time step too large for the tyre stiffness)"
+            }
+        }
+    }
+}
+
+/// The objective reported to SLSQP for a design that could not be evaluated: far above any
+/// normalised objective (the base design's is the sum of the weights).
+pub const FAILED_OBJECTIVE: f64 = 1e6;
+
 impl Evaluation {
-    /// Meets every constraint (to 1e-9).
+    /// Meets every constraint (to 1e-9) and could be evaluated.
     pub fn is_feasible(&self) -> bool {
-        self.constraint_violation <= 1e-9
+        self.failure.is_none() && self.constraint_violation <= 1e-9
     }
 }
 
@@ -222,7 +254,13 @@ impl Objective {
             [("body acceleration", base.body_accel_wrms_m_s2), ("tyre force range", base.tyre_force_range_n)]
         {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::numerical("base design", format!("{name} index is {v}: nothing to normalise by")));
+                return Err(Error::numerical(
+                    "base design",
+                    format!(
+                        "{name} index is {v}: the model cannot run the vehicle's own curves; check the spring (its static compression under the corner load) and dt_s ({} s) against the tyre's wheel-hop frequency",
+                        obj.problem.dt_s
+                    ),
+                ));
             }
         }
         if obj.problem.model == Model::Half && base.roll_rms_rad.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
@@ -337,12 +375,28 @@ impl Objective {
                     let batch: [Scales; $b] = std::array::from_fn(|b| chunk[b]);
                     for (&scales, indices) in batch.iter().zip(self.indices_batch(batch, ws)) {
                         let violation = self.constraints(scales).into_iter().fold(0.0f64, f64::max);
-                        out.push(Evaluation {
-                            scales,
-                            indices,
-                            objective: self.combine(&indices),
-                            constraint_violation: violation,
-                        });
+                        let i = &indices;
+                        let finite = [i.body_accel_wrms_m_s2, i.tyre_force_range_n, i.roll_rms_rad]
+                            .iter()
+                            .all(|x| x.is_finite());
+                        let (objective, failure) = if finite {
+                            (self.combine(&indices), None)
+                        } else {
+                            let nan = Indices {
+                                body_accel_wrms_m_s2: f64::NAN,
+                                tyre_force_range_n: f64::NAN,
+                                roll_rms_rad: f64::NAN,
+                            };
+                            out.push(Evaluation {
+                                scales,
+                                indices: nan,
+                                objective: FAILED_OBJECTIVE,
+                                constraint_violation: violation,
+                                failure: Some(Failure::NotSimulable),
+                            });
+                            continue;
+                        };
+                        out.push(Evaluation { scales, indices, objective, constraint_violation: violation, failure });
                     }
                 }};
             }

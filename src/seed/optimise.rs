@@ -37,6 +37,21 @@ pub struct Optimum {
     pub history: Vec<HistoryRow>,
 }
 
+/// Most points per axis of a grid map (201 x 201 = 40 401 evaluations, about 7 s for the quarter
+/// car on 2 cores).
+pub const MAX_GRID_N: usize = 201;
+
+/// Checks a grid's points per axis: 2 to [`MAX_GRID_N`].
+pub fn check_grid_n(n: usize) -> Result<()> {
+    if !(2..=MAX_GRID_N).contains(&n) {
+        return Err(Error::input("--n", "n", format!("give 2 to {MAX_GRID_N} points per axis, got {n}")));
+    }
+    Ok(())
+}
+
+/// Most SLSQP iterations one run may ask for.
+pub const MAX_ITERATIONS: usize = 1000;
+
 /// A constraint function in the form SLSQP takes.
 type ConstraintFn<'a> = dyn Fn(&[f64], Option<&mut [f64]>, &mut ()) -> f64 + 'a;
 
@@ -47,6 +62,13 @@ const FD_STEP: f64 = 1e-4;
 /// the Lagrangian Hessian and an L1 merit line search), from the base design (1, 1), with
 /// central finite-difference gradients. `progress` is called after every iterate.
 pub fn optimise(objective: &Objective, max_iterations: usize, progress: &dyn Fn(&HistoryRow)) -> Result<Optimum> {
+    if !(1..=MAX_ITERATIONS).contains(&max_iterations) {
+        return Err(Error::input(
+            "--max-iterations",
+            "max_iterations",
+            format!("give 1 to {MAX_ITERATIONS} iterations, got {max_iterations}"),
+        ));
+    }
     let p = &objective.problem;
     let ws = RefCell::new(objective.workspace());
     let history: RefCell<Vec<HistoryRow>> = RefCell::new(Vec::new());
@@ -143,9 +165,7 @@ pub struct GridMap {
 /// Evaluates the objective on an `n` x `n` grid spanning the problem's bounds (end points
 /// included), in parallel; `progress` is called once per finished cell.
 pub fn grid(objective: &Objective, n: usize, progress: &(dyn Fn() + Sync)) -> Result<GridMap> {
-    if n < 2 {
-        return Err(Error::input("--n", "n", "the grid needs at least 2 points per axis"));
-    }
+    check_grid_n(n)?;
     let p = &objective.problem;
     let axis =
         |(lo, hi): (f64, f64)| -> Vec<f64> { (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect() };

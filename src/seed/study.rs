@@ -89,6 +89,7 @@ pub fn agrees_with_grid(objective: &Objective, opt: &Optimum, map: &GridMap) -> 
 /// Runs the chain on `vehicle`: `problems` (the quarter car's, then the half car's), each by
 /// SLSQP and on an `n` x `n` grid.
 pub fn run(vehicle: &Vehicle, problems: [Problem; 2], n: usize, progress: &Progress) -> Result<Study> {
+    super::optimise::check_grid_n(n)?;
     let mut curves = CurvesFile { vehicle: vehicle.path.display().to_string(), ..Default::default() };
     let mut axles = Vec::new();
     for problem in problems {

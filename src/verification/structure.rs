@@ -72,6 +72,47 @@ pub struct Structure {
     pub wheel_visual_radius_m: f64,
 }
 
+/// Checks the URDF's tree before its parts are read: link and joint names unique, every joint
+/// joining links that exist, and every link but the root `chassis` the child of exactly one
+/// joint (a link joined to nothing would be silently left out of the model).
+fn check_tree(path: &Path, robot: &urdf_rs::Robot) -> Result<()> {
+    for (i, l) in robot.links.iter().enumerate() {
+        if robot.links[..i].iter().any(|o| o.name == l.name) {
+            return Err(Error::input(path, format!("link {}", l.name), "defined twice"));
+        }
+    }
+    for (i, j) in robot.joints.iter().enumerate() {
+        if robot.joints[..i].iter().any(|o| o.name == j.name) {
+            return Err(Error::input(path, format!("joint {}", j.name), "defined twice"));
+        }
+        for end in [&j.parent.link, &j.child.link] {
+            if !robot.links.iter().any(|l| &l.name == end) {
+                return Err(Error::input(
+                    path,
+                    format!("joint {}", j.name),
+                    format!("joins link {end}, which is not defined"),
+                ));
+            }
+        }
+    }
+    for l in &robot.links {
+        let parents = robot.joints.iter().filter(|j| j.child.link == l.name).count();
+        match (l.name == "chassis", parents) {
+            (true, 0) | (false, 1) => {}
+            (true, _) => return Err(Error::input(path, "link chassis", "is the root: no joint may have it as child")),
+            (false, 0) => {
+                return Err(Error::input(
+                    path,
+                    format!("link {}", l.name),
+                    "joined to nothing (no joint has it as child)",
+                ));
+            }
+            (false, n) => return Err(Error::input(path, format!("link {}", l.name), format!("child of {n} joints"))),
+        }
+    }
+    Ok(())
+}
+
 fn link<'a>(path: &Path, robot: &'a urdf_rs::Robot, name: &str) -> Result<&'a urdf_rs::Link> {
     robot.links.iter().find(|l| l.name == name).ok_or_else(|| Error::input(path, format!("link {name}"), "missing"))
 }
@@ -157,6 +198,7 @@ impl Structure {
 
     fn from_robot(path: &Path, robot: &urdf_rs::Robot) -> Result<Structure> {
         use urdf_rs::JointType::{Continuous, Prismatic, Revolute};
+        check_tree(path, robot)?;
         let chassis_link = link(path, robot, "chassis")?;
         let chassis = mass_data(path, chassis_link)?;
         let chassis_box_m = chassis_link
@@ -362,9 +404,9 @@ impl Structure {
         }
         checks.push((
             "joint rear_axle_bounce: origin x".into(),
-            -self.rear.anchor_m[0],
-            "geometry.cg_to_rear_axle_m",
-            s.geometry.cg_to_rear_axle_m,
+            self.rear.anchor_m[0],
+            "-geometry.cg_to_rear_axle_m",
+            -s.geometry.cg_to_rear_axle_m,
             0.001,
         ));
         checks.push((

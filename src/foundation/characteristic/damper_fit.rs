@@ -23,12 +23,42 @@ pub struct ExponentialFit {
     pub max_abs_error_n: f64,
     /// RMS of F_fit - F_data (N).
     pub rms_error_n: f64,
+    /// Conditioning: `max(|A|, |B|)` over the largest measured |F|. Far above 1 the two terms
+    /// cancel each other (k and q near 0: the data are nearly linear in v), and the coefficients
+    /// mean little on their own.
+    pub cancellation: f64,
 }
+
+/// Above this [`ExponentialFit::cancellation`] the fit's terms cancel and a warning is due.
+pub const CANCELLATION_WARNING: f64 = 20.0;
+
+/// Below this R^2 eq 16 does not describe the data (a digressive damper, for example, which eq 16
+/// with `k, q >= 0` cannot bend to) and a warning is due.
+pub const R_SQUARED_WARNING: f64 = 0.99;
 
 impl ExponentialFit {
     /// The fitted curve as a damper spec.
     pub fn spec(&self) -> DamperSpec {
         DamperSpec::Exponential { a_n: self.a_n, k_s_per_m: self.k_s_per_m, b_n: self.b_n, q_s_per_m: self.q_s_per_m }
+    }
+
+    /// What a user should know before using the fit: its terms cancel, or eq 16 does not
+    /// describe the data.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if self.r_squared < R_SQUARED_WARNING {
+            w.push(format!(
+                "R^2 = {:.4} (max error {:.0} N): eq 16 with k, q >= 0 does not describe these data (a digressive damper cannot be written so); a damper table keeps the measured curve",
+                self.r_squared, self.max_abs_error_n
+            ));
+        }
+        if self.cancellation > CANCELLATION_WARNING {
+            w.push(format!(
+                "A and B are {:.0} times the largest measured force and cancel each other (k = {:.3}, q = {:.3} s/m): the fit is ill-conditioned",
+                self.cancellation, self.k_s_per_m, self.q_s_per_m
+            ));
+        }
+        w
     }
 
     /// Fitted force (N) at velocity `v_m_s`.
@@ -37,7 +67,8 @@ impl ExponentialFit {
     }
 }
 
-/// Least-squares problem of eq 16 for Levenberg-Marquardt.
+/// Least-squares problem of eq 16 for Levenberg-Marquardt, in the parameters `(A, s, B, t)` with
+/// `k = s^2`, `q = t^2`: the exponents keep the signs the form assumes.
 struct Eq16Problem {
     v: Vec<f64>,
     f: Vec<f64>,
@@ -58,22 +89,22 @@ impl levenberg_marquardt::LeastSquaresProblem<f64, nalgebra::Dyn, nalgebra::U4> 
     }
 
     fn residuals(&self) -> Option<nalgebra::DVector<f64>> {
-        let (a, k, b, q) = (self.p[0], self.p[1], self.p[2], self.p[3]);
+        let (a, k, b, q) = (self.p[0], self.p[1] * self.p[1], self.p[2], self.p[3] * self.p[3]);
         let r = self.v.iter().zip(&self.f).map(|(&v, &f)| a * (-k * v).exp() + b * (q * v).exp() - f);
         let r = nalgebra::DVector::from_iterator(self.v.len(), r);
         r.iter().all(|x| x.is_finite()).then_some(r)
     }
 
     fn jacobian(&self) -> Option<nalgebra::OMatrix<f64, nalgebra::Dyn, nalgebra::U4>> {
-        let (a, k, b, q) = (self.p[0], self.p[1], self.p[2], self.p[3]);
+        let (a, s, b, t) = (self.p[0], self.p[1], self.p[2], self.p[3]);
         let mut j = nalgebra::OMatrix::<f64, nalgebra::Dyn, nalgebra::U4>::zeros(self.v.len());
         for (i, &v) in self.v.iter().enumerate() {
-            let ek = (-k * v).exp();
-            let eq = (q * v).exp();
+            let ek = (-s * s * v).exp();
+            let eq = (t * t * v).exp();
             j[(i, 0)] = ek;
-            j[(i, 1)] = -a * v * ek;
+            j[(i, 1)] = -2.0 * a * s * v * ek;
             j[(i, 2)] = eq;
-            j[(i, 3)] = b * v * eq;
+            j[(i, 3)] = 2.0 * b * t * v * eq;
         }
         j.iter().all(|x| x.is_finite()).then_some(j)
     }
@@ -104,8 +135,11 @@ fn linear_amplitudes(v: &[f64], f: &[f64], k: f64, q: f64) -> Option<(f64, f64, 
 
 /// Fits seed eq 16, `F(v) = A e^(-k v) + B e^(q v)`, to damper data by Levenberg-Marquardt.
 ///
-/// The start is the best of a grid of exponent pairs (k, q), for each of which (A, B) follow from
-/// linear least squares; LM then refines all four parameters together.
+/// The start is the best of a grid of exponent pairs (k, q) > 0, for each of which (A, B) follow
+/// from linear least squares; LM then refines all four parameters together with `k, q >= 0`.
+/// Refused: equal forces (nothing to fit) and a fitted curve that does not oppose motion (the
+/// check the vehicle file's damper gets). [`ExponentialFit::warnings`] says when the fit is
+/// ill-conditioned or poor.
 pub fn fit_exponential_damper(file: &Path, v_m_s: &[f64], f_n: &[f64]) -> Result<ExponentialFit> {
     if v_m_s.len() < 5 {
         return Err(Error::input(file, "rows", "need at least 5 points to fit 4 parameters"));
@@ -114,8 +148,13 @@ pub fn fit_exponential_damper(file: &Path, v_m_s: &[f64], f_n: &[f64]) -> Result
     if v_span <= 0.0 {
         return Err(Error::input(file, "v_m_s", "velocities are all zero"));
     }
+    let f_span = f_n.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    let mean = f_n.iter().sum::<f64>() / f_n.len() as f64;
+    if f_n.iter().all(|f| (f - mean).abs() <= 1e-12 * f_span.max(1e-300)) {
+        return Err(Error::input(file, "f_n", "forces are all equal: a damper with no damping, nothing to fit"));
+    }
     let mut best: Option<(f64, [f64; 4])> = None;
-    let grid: Vec<f64> = (-12..=12).map(|i| i as f64 * 0.5 / v_span).filter(|x| *x != 0.0).collect();
+    let grid: Vec<f64> = (1..=24).map(|i| i as f64 * 0.25 / v_span).collect();
     for &k in &grid {
         for &q in &grid {
             if let Some((a, b, sse)) = linear_amplitudes(v_m_s, f_n, k, q)
@@ -126,9 +165,10 @@ pub fn fit_exponential_damper(file: &Path, v_m_s: &[f64], f_n: &[f64]) -> Result
         }
     }
     let (_, p0) = best.ok_or_else(|| Error::input(file, "f_n", "no start point gives a finite fit"))?;
-    let problem = Eq16Problem { v: v_m_s.to_vec(), f: f_n.to_vec(), p: nalgebra::Vector4::from(p0) };
+    let start = nalgebra::Vector4::new(p0[0], p0[1].sqrt(), p0[2], p0[3].sqrt());
+    let problem = Eq16Problem { v: v_m_s.to_vec(), f: f_n.to_vec(), p: start };
     let (solved, _report) = levenberg_marquardt::LevenbergMarquardt::new().minimize(problem);
-    let mut p = [solved.p[0], solved.p[1], solved.p[2], solved.p[3]];
+    let mut p = [solved.p[0], solved.p[1] * solved.p[1], solved.p[2], solved.p[3] * solved.p[3]];
     let sse = |p: &[f64; 4]| -> f64 {
         v_m_s.iter().zip(f_n).map(|(&v, &f)| (p[0] * (-p[1] * v).exp() + p[2] * (p[3] * v).exp() - f).powi(2)).sum()
     };
@@ -143,16 +183,28 @@ pub fn fit_exponential_damper(file: &Path, v_m_s: &[f64], f_n: &[f64]) -> Result
         r_squared: 0.0,
         max_abs_error_n: 0.0,
         rms_error_n: 0.0,
+        cancellation: p[0].abs().max(p[2].abs()) / f_span,
     };
     let n = f_n.len() as f64;
-    let mean = f_n.iter().sum::<f64>() / n;
     let ss_tot: f64 = f_n.iter().map(|f| (f - mean).powi(2)).sum();
     let errors: Vec<f64> = v_m_s.iter().zip(f_n).map(|(&v, &f)| fit.force_n(v) - f).collect();
     let ss_res: f64 = errors.iter().map(|e| e * e).sum();
-    Ok(ExponentialFit {
+    let fit = ExponentialFit {
         r_squared: 1.0 - ss_res / ss_tot,
         max_abs_error_n: errors.iter().fold(0.0, |m, e| m.max(e.abs())),
         rms_error_n: (ss_res / n).sqrt(),
         ..fit
-    })
+    };
+    super::Damper::from_spec(file, "f_n", &fit.spec()).map_err(|e| {
+        let why = match e {
+            Error::Input { reason, .. } => reason,
+            other => other.to_string(),
+        };
+        Error::input(
+            file,
+            "f_n",
+            format!("the fitted eq 16 curve is no damper: {why}; are the forces extension-positive?"),
+        )
+    })?;
+    Ok(fit)
 }

@@ -17,6 +17,10 @@ pub const CSV_COLUMNS: [&str; 3] = ["x_m", "z_left_m", "z_right_m"];
 /// Largest number of samples per track a [`RoadSpec`] may ask for.
 pub const MAX_SAMPLES: f64 = 2e7;
 
+/// Largest height of a bump or step and depth of a pothole (m): half a metre is already beyond
+/// any kerb or pothole a van drives over.
+pub const MAX_DISTURBANCE_M: f64 = 0.5;
+
 /// Which wheel track a disturbance is on, or which track a query reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -127,20 +131,23 @@ impl Disturbance {
         let err = |name: &str, reason: String| Err(Error::input(file, key(key_prefix, name), reason));
         let (x_m, extent) = match *self {
             Disturbance::Bump { x_m, length_m, height_m, .. } => {
-                if !(height_m.is_finite() && height_m > 0.0) {
-                    return err("height_m", format!("must be a finite number > 0, got {height_m}"));
+                if !(height_m.is_finite() && height_m > 0.0 && height_m <= MAX_DISTURBANCE_M) {
+                    return err("height_m", format!("must lie in (0, {MAX_DISTURBANCE_M}] m, got {height_m}"));
                 }
                 (x_m, Some(length_m))
             }
             Disturbance::Pothole { x_m, length_m, depth_m, .. } => {
-                if !(depth_m.is_finite() && depth_m > 0.0) {
-                    return err("depth_m", format!("must be a finite number > 0, got {depth_m}"));
+                if !(depth_m.is_finite() && depth_m > 0.0 && depth_m <= MAX_DISTURBANCE_M) {
+                    return err("depth_m", format!("must lie in (0, {MAX_DISTURBANCE_M}] m, got {depth_m}"));
                 }
                 (x_m, Some(length_m))
             }
             Disturbance::Step { x_m, height_m, ramp_m, .. } => {
-                if !height_m.is_finite() {
-                    return err("height_m", format!("must be a finite number, got {height_m}"));
+                if !(height_m.is_finite() && height_m.abs() <= MAX_DISTURBANCE_M) {
+                    return err(
+                        "height_m",
+                        format!("must lie in [-{MAX_DISTURBANCE_M}, {MAX_DISTURBANCE_M}] m, got {height_m}"),
+                    );
                 }
                 if !(ramp_m.is_finite() && ramp_m >= 0.0) {
                     return err("ramp_m", format!("must be a finite number >= 0, got {ramp_m}"));
@@ -285,8 +292,10 @@ impl RoadSpec {
                 file,
                 k("dx_m"),
                 format!(
-                    "length_m / dx_m = {:.3e} samples exceeds the limit of {MAX_SAMPLES:e}; use a coarser dx_m or a shorter road",
-                    self.length_m / self.dx_m
+                    "{} m at {} m spacing is {:.0} samples, above the limit of {MAX_SAMPLES:.0}; use a coarser dx_m or a shorter road",
+                    self.length_m,
+                    self.dx_m,
+                    (self.length_m / self.dx_m).floor() + 1.0
                 ),
             ));
         }

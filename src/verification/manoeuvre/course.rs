@@ -108,6 +108,9 @@ pub struct Course {
     pub start_m: [f64; 2],
     /// Where a lane-change course begins (m): its entry speed is measured there.
     pub entry_x_m: Option<f64>,
+    /// Where a lane-change course ends (m), the end of its last lane: a run that does not get
+    /// there has not completed the course.
+    pub end_x_m: Option<f64>,
 }
 
 /// Spacing of the reference path's samples (m).
@@ -120,9 +123,13 @@ impl ManoeuvreSpec {
         let n = (self.road.length_m / PATH_DX_M) as usize + 1;
         let lateral = |y_m: Vec<f64>| Path::Lateral(LateralPath { x0_m: 0.0, dx_m: PATH_DX_M, y_m });
         match self.course {
-            CourseSpec::Straight => {
-                Ok(Course { path: lateral(vec![0.0; n]), cones: vec![], start_m: START_M, entry_x_m: None })
-            }
+            CourseSpec::Straight => Ok(Course {
+                path: lateral(vec![0.0; n]),
+                cones: vec![],
+                start_m: START_M,
+                entry_x_m: None,
+                end_x_m: None,
+            }),
             CourseSpec::ConstantRadius { radius_m } => {
                 let centre_m = [0.5 * self.road.length_m, 0.0];
                 Ok(Course {
@@ -130,15 +137,18 @@ impl ManoeuvreSpec {
                     cones: vec![],
                     start_m: [centre_m[0], -radius_m],
                     entry_x_m: None,
+                    end_x_m: None,
                 })
             }
             CourseSpec::Iso3888_2 { entry_x_m } => {
                 let (cones, y) = self.iso3888_2(file, width_m, entry_x_m, n)?;
-                Ok(Course { path: lateral(y), cones, start_m: START_M, entry_x_m: Some(entry_x_m) })
+                let end_x_m = Some(entry_x_m + 61.0);
+                Ok(Course { path: lateral(y), cones, start_m: START_M, entry_x_m: Some(entry_x_m), end_x_m })
             }
             CourseSpec::Iso3888_1 { entry_x_m } => {
                 let (cones, y) = self.iso3888_1(file, width_m, entry_x_m, n)?;
-                Ok(Course { path: lateral(y), cones, start_m: START_M, entry_x_m: Some(entry_x_m) })
+                let end_x_m = Some(entry_x_m + 110.0);
+                Ok(Course { path: lateral(y), cones, start_m: START_M, entry_x_m: Some(entry_x_m), end_x_m })
             }
         }
     }

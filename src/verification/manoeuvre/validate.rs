@@ -23,6 +23,9 @@ impl ManoeuvreSpec {
         self.validate_course(f)?;
         self.validate_ramp(f)?;
         self.validate_criteria(f)?;
+        if let Some(steering) = &self.steering {
+            validate_steering(f, steering, self.max_time_s)?;
+        }
         if let Some(SteeringSpec::SineWithDwell { amplitude, series: Some(series), .. }) = &self.steering {
             validate_series(f, amplitude, series)?;
         }
@@ -223,6 +226,58 @@ fn validate_series(f: &FsPath, amplitude: &Amplitude, series: &AmplitudeSeries) 
             format!("{key}.directions"),
             "give \"left\", \"right\" or both, each once (FMVSS 126 S7.9 runs both)",
         ));
+    }
+    Ok(())
+}
+
+/// Largest handwheel amplitude (deg): three turns, beyond any steering's lock.
+pub const MAX_HANDWHEEL_DEG: f64 = 1080.0;
+
+/// Checks an open-loop steering input: its start within the run, rates, frequency and dwell of
+/// the standards' order, the amplitude in degrees or as a multiple of delta_0.3g within reach.
+fn validate_steering(f: &FsPath, steering: &SteeringSpec, max_time_s: f64) -> Result<()> {
+    let start = |start_s: f64| check_range(f, "steering.start_s", start_s, 0.0, max_time_s).map(|_| ());
+    let rate = |rate: f64| check_range(f, "steering.rate_deg_s", rate, 0.1, 3600.0).map(|_| ());
+    match *steering {
+        SteeringSpec::Ramp { start_s, rate_deg_s } => {
+            start(start_s)?;
+            rate(rate_deg_s.abs())?;
+        }
+        SteeringSpec::Step { start_s, ref amplitude, rate_deg_s } => {
+            start(start_s)?;
+            rate(rate_deg_s)?;
+            validate_amplitude(f, amplitude)?;
+        }
+        SteeringSpec::SineWithDwell { start_s, ref amplitude, frequency_hz, dwell_s, ref series } => {
+            start(start_s)?;
+            check_range(f, "steering.frequency_hz", frequency_hz, 0.05, 5.0)?;
+            check_range(f, "steering.dwell_s", dwell_s, 0.0, 10.0)?;
+            if series.is_none() {
+                validate_amplitude(f, amplitude)?;
+            }
+        }
+        SteeringSpec::Fishhook { start_s, ref amplitude, rate_deg_s, dwell_roll_rate_deg_s, hold_s } => {
+            start(start_s)?;
+            rate(rate_deg_s)?;
+            check_range(f, "steering.dwell_roll_rate_deg_s", dwell_roll_rate_deg_s, 0.01, 100.0)?;
+            check_range(f, "steering.hold_s", hold_s, 0.0, 10.0)?;
+            validate_amplitude(f, amplitude)?;
+        }
+    }
+    Ok(())
+}
+
+/// An amplitude in degrees (up to [`MAX_HANDWHEEL_DEG`] either way) or as a multiple of
+/// delta_0.3g (up to 20), capped by a positive `max_deg`.
+fn validate_amplitude(f: &FsPath, a: &Amplitude) -> Result<()> {
+    if let Some(deg) = a.deg {
+        check_range(f, "steering.amplitude.deg", deg, -MAX_HANDWHEEL_DEG, MAX_HANDWHEEL_DEG)?;
+    }
+    if let Some(k) = a.sis_multiple {
+        check_range(f, "steering.amplitude.sis_multiple", k, -20.0, 20.0)?;
+    }
+    if let Some(cap) = a.max_deg {
+        check_range(f, "steering.amplitude.max_deg", cap, 1e-3, MAX_HANDWHEEL_DEG)?;
     }
     Ok(())
 }

@@ -17,6 +17,7 @@ pub use verdict::{Verdict, verdicts};
 use crate::foundation::signal::iso2631::{Weighting, weight_frequency_domain};
 use crate::foundation::signal::{Psd, rms, welch_psd};
 use crate::foundation::vehicle::Vehicle;
+use crate::verification::manoeuvre::driver::SteeringRobot;
 use crate::verification::manoeuvre::{Cone, Course, Ending, Telemetry};
 use serde::Serialize;
 
@@ -55,6 +56,10 @@ pub struct Metrics {
     pub max_path_deviation_m: f64,
     /// Speed when the CoG passed the entry of a lane-change course (m/s).
     pub entry_speed_m_s: Option<f64>,
+    /// Whether the run went through what its manoeuvre measures (see [`course_completed`]);
+    /// `None` where nothing bounds it (a straight or circular course steered by the driver, a
+    /// ramp steer).
+    pub course_completed: Option<bool>,
     /// Cones touched.
     pub cone_hits: Vec<ConeHit>,
     /// Largest simultaneous lift of the two wheels of one side (m).
@@ -85,6 +90,27 @@ pub struct Metrics {
     pub step_response: Option<StepResponse>,
     /// ISO 4138 understeer and roll gradients of a constant-radius run.
     pub constant_radius: Option<SteadyStateHandling>,
+}
+
+/// Whether the run went through what its manoeuvre measures: a lane-change course, when the
+/// CoG passed the end of its last lane; a step steer, when the run lasted to the end of the step
+/// plus the steady window; a sine with dwell, to 1.75 s after completion of steer (FMVSS 126's
+/// last measure); a fishhook, to its completion. `None` for other runs.
+pub fn course_completed(course: &Course, t: &Telemetry) -> Option<bool> {
+    if let Some(x_end) = course.end_x_m {
+        return Some(t.states.iter().any(|s| s.position_m[0] >= x_end));
+    }
+    let end_s = t.states.last().map_or(0.0, |s| s.t_s);
+    let completion = t.steer_window_s.and_then(|(_, c)| c);
+    match (t.robot?, completion) {
+        (SteeringRobot::Ramp { .. }, _) => None,
+        (SteeringRobot::Step { start_s, angle_rad, rate_rad_s }, _) => {
+            Some(end_s >= start_s + angle_rad.abs() / rate_rad_s + STEADY_WINDOW_S)
+        }
+        (SteeringRobot::SineWithDwell { .. }, Some(c)) => Some(end_s >= c + 1.75),
+        (SteeringRobot::Fishhook { .. }, Some(c)) => Some(end_s >= c),
+        (_, None) => Some(false),
+    }
 }
 
 fn max_abs(x: impl Iterator<Item = f64>) -> f64 {
@@ -192,6 +218,7 @@ pub fn compute(vehicle: &Vehicle, course: &Course, t: &Telemetry) -> Metrics {
             .entry_x_m
             .and_then(|x| s.iter().find(|st| st.position_m[0] >= x))
             .map(|st| st.velocity_body_m_s[0].hypot(st.velocity_body_m_s[1])),
+        course_completed: course_completed(course, t),
         cone_hits,
         max_two_wheel_lift_m,
         two_wheel_lift: max_two_wheel_lift_m >= TWO_WHEEL_LIFT_M,

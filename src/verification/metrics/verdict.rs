@@ -5,6 +5,10 @@ use super::TWO_WHEEL_LIFT_M;
 use crate::verification::manoeuvre::Criteria;
 use serde::Serialize;
 
+/// The verdict of a run that did not go through what its manoeuvre measures (the cones, the
+/// steer and the time after it): failing, whatever else passed.
+pub const COURSE_COMPLETED: &str = "course completed";
+
 /// One criterion's verdict.
 #[derive(Debug, Clone, Serialize)]
 pub struct Verdict {
@@ -106,6 +110,14 @@ pub fn verdicts(criteria: &Criteria, m: &Metrics) -> Vec<Verdict> {
     if let Some(limit) = c.max_roll_gradient_deg_per_g {
         let value = m.constant_radius.as_ref().map_or(f64::NAN, |h| h.roll_gradient_deg_per_g);
         v.push(Verdict { criterion: "roll gradient (deg/g)".into(), value, limit, pass: value <= limit });
+    }
+    if let Some(done) = m.course_completed {
+        v.push(Verdict {
+            criterion: COURSE_COMPLETED.into(),
+            value: f64::from(u8::from(done)),
+            limit: 1.0,
+            pass: done,
+        });
     }
     v.push(Verdict {
         criterion: "no rollover".into(),

@@ -6,13 +6,26 @@
 use super::driveline::Driveline;
 use super::suspension::Suspension;
 use super::tyres::{Tyres, Wheel};
-use super::{Bodies, Inputs, JointKind, Previous, SimOptions, Simulation, StartPose, Steering, VehicleState, v3};
+use super::{
+    Bodies, FRICTION_GUARD_MARGIN, FrictionGuard, Inputs, JointKind, Previous, SimOptions, Simulation, StartPose,
+    Steering, VehicleState, v3,
+};
 use crate::foundation::error::{Error, Result};
 use crate::foundation::road::RoadSurface;
 use crate::foundation::vehicle::{GRAVITY_M_S2, Vehicle};
 use crate::verification::structure::Structure;
 use crate::verification::tyre::SlipState;
 use rapier3d_f64::prelude::*;
+
+/// Fewest time steps per period of a wheel's hop on its tyre spring: below it the explicit
+/// contact force is not integrated faithfully (a 1e8 N/m tyre at 1 kHz chatters through a lane
+/// change at 3.7 g). The van's hops near 10 Hz: 100 steps per period.
+pub const MIN_STEPS_PER_HOP: f64 = 12.0;
+
+/// Largest relative difference between the `.tir` file's free radius and the vehicle file's
+/// rolling radius: a rolling radius is a few per cent below the free one, a larger gap means the
+/// two files describe different tyres.
+pub const RADIUS_TOLERANCE: f64 = 0.05;
 
 fn insert_joint(
     world: &mut PhysicsWorld,
@@ -50,7 +63,21 @@ impl Simulation {
         let full = vehicle.full()?.clone();
         let structure = Structure::load(&vehicle.resolve(&full.urdf))?;
         structure.check_against(vehicle, full.front_roll_centre_height_m)?;
-        let tyre = crate::verification::tyre::read_tir(&vehicle.resolve(&full.tyre_file))?;
+        let tir = vehicle.resolve(&full.tyre_file);
+        let tyre = crate::verification::tyre::read_tir(&tir)?;
+        let rolling = vehicle.spec.tyre.rolling_radius_m;
+        if (tyre.unloaded_radius_m - rolling).abs() > RADIUS_TOLERANCE * rolling {
+            return Err(Error::input(
+                &tir,
+                "DIMENSION.UNLOADED_RADIUS",
+                format!(
+                    "{} m disagrees with tyre.rolling_radius_m = {rolling} m of {} by more than {:.0} %",
+                    tyre.unloaded_radius_m,
+                    vehicle.path.display(),
+                    100.0 * RADIUS_TOLERANCE
+                ),
+            ));
+        }
         let g = GRAVITY_M_S2;
         let s = &vehicle.spec;
         let wheelbase = vehicle.wheelbase_m();
@@ -65,6 +92,21 @@ impl Simulation {
             vehicle.rear.strut.with_scales(Default::default()).static_compression_m(rear_strut_load),
         ];
         let k_t = s.tyre.vertical_stiffness_n_per_m;
+        // The tyre spring must be resolved by the step: at least MIN_STEPS_PER_HOP steps per
+        // period of the lightest wheel's hop on it.
+        let lightest = structure.front[0].carrier.mass_kg.min(0.5 * structure.rear.body.mass_kg);
+        let hop_hz = (k_t / lightest).sqrt() / (2.0 * std::f64::consts::PI);
+        if options.dt_s * hop_hz * MIN_STEPS_PER_HOP > 1.0 {
+            return Err(Error::input(
+                &vehicle.path,
+                "tyre.vertical_stiffness_n_per_m",
+                format!(
+                    "{k_t} N/m on a {lightest:.1} kg wheel hops at {hop_hz:.0} Hz, which the {} s step resolves with {:.1} steps per period (at least {MIN_STEPS_PER_HOP} needed)",
+                    options.dt_s,
+                    1.0 / (options.dt_s * hop_hz)
+                ),
+            ));
+        }
         let wheel_loads = [
             front_strut_load + structure.front[0].carrier.mass_kg * g,
             rear_strut_load + 0.5 * structure.rear.body.mass_kg * g,
@@ -125,6 +167,7 @@ impl Simulation {
         .limits(JointAxis::AngX, structure.rear.roll_limits_rad);
         insert_joint(&mut world, options.joints, chassis, axle, axle_joint.into())?;
 
+        let peak_friction = tyre.peak_friction();
         let r_e = r0 - wheel_loads[0] / k_t / 3.0;
         let omega0 = start.speed_m_s / r_e;
         let mut sim = Simulation {
@@ -168,6 +211,11 @@ impl Simulation {
             t_s: 0.0,
             last: VehicleState::default(),
             previous: Previous { velocity: [v0, Vector::ZERO], wheel_vz: [0.0; 4] },
+            friction_guard: FrictionGuard {
+                limit_m_s2: FRICTION_GUARD_MARGIN * peak_friction * g,
+                filtered_m_s2: [0.0; 2],
+                peak_m_s2: 0.0,
+            },
             timing_s: [0.0; 2],
         };
         sim.previous.velocity[1] = sim.world.bodies[sim.bodies.chassis].angvel();

@@ -7,6 +7,30 @@ use crate::foundation::error::{Error, Result};
 use rapier3d_f64::prelude::*;
 
 impl Simulation {
+    /// Filters the chassis's world-horizontal acceleration `a` over the step `dt` and ends the
+    /// run when it leaves what the tyres' friction allows (see [`super::FrictionGuard`]).
+    pub(super) fn check_friction(&mut self, a: [f64; 2], dt: f64) -> Result<()> {
+        let g = &mut self.friction_guard;
+        let w = (dt / super::FRICTION_GUARD_TAU_S).min(1.0);
+        for (f, x) in g.filtered_m_s2.iter_mut().zip(a) {
+            *f += w * (x - *f);
+        }
+        let magnitude = g.filtered_m_s2[0].hypot(g.filtered_m_s2[1]);
+        g.peak_m_s2 = g.peak_m_s2.max(magnitude);
+        if magnitude > g.limit_m_s2 {
+            return Err(Error::numerical(
+                format!("t = {:.3} s, chassis", self.t_s),
+                format!(
+                    "horizontal acceleration {:.1} m/s^2 ({:.2} g) exceeds {:.1} times what the tyres' peak friction allows; check the tyre stiffness against the time step",
+                    magnitude,
+                    magnitude / crate::foundation::vehicle::GRAVITY_M_S2,
+                    super::FRICTION_GUARD_MARGIN
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks the state after a step.
     pub(super) fn guard(&self) -> Result<()> {
         for (name, h) in [

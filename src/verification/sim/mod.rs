@@ -152,6 +152,29 @@ struct Previous {
     wheel_vz: [f64; 4],
 }
 
+/// The friction guard: the chassis's horizontal acceleration, low-pass filtered with a time
+/// constant of [`FRICTION_GUARD_TAU_S`], may not exceed [`FRICTION_GUARD_MARGIN`] times what the
+/// tyres' peak friction allows, `mu_peak g`. A run beyond it (a tyre stiffness the time step
+/// cannot integrate, for example) is an error, not a result.
+#[derive(Debug, Clone, Copy)]
+struct FrictionGuard {
+    /// The limit (m/s^2).
+    limit_m_s2: f64,
+    /// Filtered world-horizontal acceleration (m/s^2).
+    filtered_m_s2: [f64; 2],
+    /// Largest filtered magnitude so far (m/s^2).
+    peak_m_s2: f64,
+}
+
+/// Time constant of the friction guard's low-pass filter (s).
+pub const FRICTION_GUARD_TAU_S: f64 = 0.1;
+
+/// How far beyond `mu_peak g` the filtered horizontal acceleration may go before the friction
+/// guard ends a run. The shipped manoeuvres reach at most 0.71 of the limit (16.3 m/s^2 as the
+/// fishhook rolls the van over: the body swings sideways); 3.7 g from an integration that has
+/// gone wrong is far beyond it.
+pub const FRICTION_GUARD_MARGIN: f64 = 2.0;
+
 /// The full-vehicle simulation.
 pub struct Simulation {
     world: PhysicsWorld,
@@ -165,6 +188,7 @@ pub struct Simulation {
     t_s: f64,
     last: VehicleState,
     previous: Previous,
+    friction_guard: FrictionGuard,
     /// Wall time spent in our force computations and in rapier's step (s).
     timing_s: [f64; 2],
 }
@@ -215,6 +239,12 @@ impl Simulation {
         self.timing_s
     }
 
+    /// The largest low-pass filtered horizontal acceleration of the chassis so far (m/s^2), and
+    /// the friction guard's limit.
+    pub fn friction_guard_m_s2(&self) -> [f64; 2] {
+        [self.friction_guard.peak_m_s2, self.friction_guard.limit_m_s2]
+    }
+
     /// Simulated time (s).
     pub fn time_s(&self) -> f64 {
         self.t_s
@@ -261,6 +291,7 @@ impl Simulation {
         let b = &self.world.bodies[self.bodies.chassis];
         let a = (b.linvel() - self.previous.velocity[0]) / dt;
         self.last.acceleration_body_m_s2 = arr(b.position().rotation.inverse() * a);
+        self.check_friction([a.x, a.y], dt)?;
         for k in 0..4 {
             let vz = if k < 2 {
                 self.world.bodies[self.bodies.of_wheel(k)].linvel().z

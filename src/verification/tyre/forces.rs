@@ -40,6 +40,12 @@ fn weight(b: f64, c: f64, e: f64, x: f64, x0: f64) -> f64 {
 }
 
 impl MagicFormula {
+    /// Peak friction coefficient at the nominal load, camber 0: the larger of
+    /// `|PDX1 LMUX|` and `|PDY1 LMUY|` (the D factors over F_z at df_z = 0).
+    pub fn peak_friction(&self) -> f64 {
+        (self.pdx1 * self.lmux).abs().max((self.pdy1 * self.lmuy).abs())
+    }
+
     /// Load quantities, or `None` when the wheel is off the ground (`F_z <= 0` or NaN).
     fn load(&self, fz_n: f64) -> Option<Load> {
         if fz_n.is_nan() || fz_n <= 0.0 {

@@ -278,6 +278,18 @@ pub fn read_tir(path: &Path) -> Result<MagicFormula> {
     parse_tir(path, &text)
 }
 
+/// The coefficients without which the Magic Formula gives no usable tyre (a default of 0 would
+/// be a tyre without grip or stiffness): shape factors C, peak factors D, stiffnesses K.
+const REQUIRED_COEFFICIENTS: [(&str, &str, &str); 7] = [
+    ("LONGITUDINAL_COEFFICIENTS", "PCX1", "the longitudinal shape factor PCX1"),
+    ("LONGITUDINAL_COEFFICIENTS", "PDX1", "the longitudinal friction PDX1"),
+    ("LONGITUDINAL_COEFFICIENTS", "PKX1", "the slip stiffness PKX1"),
+    ("LATERAL_COEFFICIENTS", "PCY1", "the lateral shape factor PCY1"),
+    ("LATERAL_COEFFICIENTS", "PDY1", "the lateral friction PDY1"),
+    ("LATERAL_COEFFICIENTS", "PKY1", "the cornering stiffness PKY1"),
+    ("LATERAL_COEFFICIENTS", "PKY2", "the cornering-stiffness load PKY2"),
+];
+
 /// Parses `.tir` text (`path` names it in errors). Format: `[SECTION]` headers, `KEY = value`
 /// lines, comments from `$` or `!` (outside single quotes) to the end of the line, strings in
 /// single quotes. Read: `[UNITS]` (must be SI: meter, newton, radian, second),
@@ -288,8 +300,9 @@ pub fn read_tir(path: &Path) -> Result<MagicFormula> {
 /// `[LONGITUDINAL_COEFFICIENTS]` and `[LATERAL_COEFFICIENTS]`. The relaxation lengths are the
 /// PAC2002 values at F'_z0, `PTX1 R_0 LSGKP` and `PTY1 sin(2 atan(1/PTY2)) R_0 LFZO LSGAL`.
 /// PTX2 and PTX3 vanish there, and the load dependence is not modelled. FNOMIN,
-/// UNLOADED_RADIUS, PTX1, PTY1 and PTY2 are required; other absent coefficients take their
-/// defaults. Unknown keys and sections are ignored. A malformed line, a non-numeric value or a
+/// UNLOADED_RADIUS, PTX1, PTY1, PTY2 and the shape, friction and stiffness coefficients PCX1,
+/// PDX1, PKX1, PCY1, PDY1, PKY1, PKY2 are required; other absent coefficients take their
+/// defaults (0, scaling factors 1). Unknown keys and sections are ignored. A malformed line, a non-numeric value or a
 /// duplicated key is an error naming the line and key. The result is checked by
 /// [`MagicFormula::validate`].
 pub fn parse_tir(path: &Path, text: &str) -> Result<MagicFormula> {
@@ -344,6 +357,20 @@ pub fn parse_tir(path: &Path, text: &str) -> Result<MagicFormula> {
     let mut tyre = MagicFormula::with_defaults(fz0, r0, 0.0, 0.0);
     if let Some(v) = tir.number("MODEL", "VXLOW")? {
         tyre.vx_low_m_s = v;
+    }
+    let missing: Vec<&str> = REQUIRED_COEFFICIENTS
+        .iter()
+        .filter(|(section, key, _)| tir.string(section, key).is_none())
+        .map(|(_, _, what)| *what)
+        .collect();
+    if !missing.is_empty() {
+        let keys: Vec<&str> =
+            REQUIRED_COEFFICIENTS.iter().filter(|(_, _, w)| missing.contains(w)).map(|(_, k, _)| *k).collect();
+        return Err(Error::input(
+            path,
+            keys.join(", "),
+            format!("missing: the Magic Formula needs {} (no default would give a usable tyre)", missing.join(", ")),
+        ));
     }
     let keys: Vec<(&str, &str)> = tyre.coefficients().iter().map(|c| (c.0, c.1)).collect();
     for (section, key) in keys {

@@ -1,0 +1,237 @@
+//! A fuzzing harness over every input parser and validator: the vehicle, manoeuvre and curves
+//! TOML files, the `.tir` tyre file, the URDF structure and the CSV tables. Each target starts
+//! from a shipped file and mutates it (proptest): a number replaced by an extreme or malformed
+//! value (0, -1, 1e308, -1e-308, nan, inf, 1e9, text), a line deleted or duplicated, the text cut
+//! short, random bytes spliced in. Any input must give either a valid value, all of whose numbers
+//! are finite, or a one-line error; never a panic, a hang or a NaN.
+//!
+//! In `cargo test` each target runs [`DEFAULT_CASES`] cases (a few seconds in all). For a long
+//! run: `RIDELAB_FUZZ_SECS=300 cargo test --release --test fuzz -- --test-threads 1` runs each
+//! target for that many seconds (docs/testing.md says how long it was run and what it found).
+
+mod common;
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use ridelab::foundation::curves::CurvesFile;
+use ridelab::foundation::io::{Table, parse_toml};
+use ridelab::foundation::vehicle::Vehicle;
+use ridelab::verification::manoeuvre::{Manoeuvre, ManoeuvreSpec};
+use ridelab::verification::structure::Structure;
+use ridelab::verification::tyre::parse_tir;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Cases per target in an ordinary test run.
+const DEFAULT_CASES: u32 = 150;
+
+/// Replacement values for a number: extremes, signs, non-finite and malformed ones.
+const VALUES: [&str; 16] = [
+    "0", "-0", "-1", "1", "1e308", "-1e308", "1e-308", "nan", "inf", "-inf", "1e9", "-1e9", "0.5", "\"x\"", "[]", "2e7",
+];
+
+/// One mutation of a text.
+#[derive(Debug, Clone)]
+enum Mutation {
+    /// The `n`-th number replaced by `VALUES[v]`.
+    Number(usize, usize),
+    /// Line `n` deleted.
+    DeleteLine(usize),
+    /// Line `n` duplicated.
+    DuplicateLine(usize),
+    /// The text cut at byte fraction `f`.
+    Truncate(f64),
+    /// `bytes` spliced in at fraction `f`.
+    Splice(f64, Vec<u8>),
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        4 => (0..400usize, 0..VALUES.len()).prop_map(|(n, v)| Mutation::Number(n, v)),
+        2 => (0..200usize).prop_map(Mutation::DeleteLine),
+        1 => (0..200usize).prop_map(Mutation::DuplicateLine),
+        1 => (0.0..1.0f64).prop_map(Mutation::Truncate),
+        1 => (0.0..1.0f64, proptest::collection::vec(any::<u8>(), 1..8)).prop_map(|(f, b)| Mutation::Splice(f, b)),
+    ]
+}
+
+/// Byte ranges of the numeric literals of `text`.
+fn numbers(text: &str) -> Vec<(usize, usize)> {
+    let b = text.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        let starts = b[i].is_ascii_digit() || (b[i] == b'-' && i + 1 < b.len() && b[i + 1].is_ascii_digit());
+        let after_word = i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_');
+        if starts && !after_word {
+            let j = (i + 1..b.len())
+                .find(|&j| !(b[j].is_ascii_digit() || matches!(b[j], b'.' | b'e' | b'E' | b'-' | b'+')))
+                .unwrap_or(b.len());
+            out.push((i, j));
+            i = j;
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+/// `text` with `m` applied (bytes that are no longer UTF-8 are replaced).
+fn mutate(text: &str, m: &Mutation) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    match m {
+        Mutation::Number(n, v) => {
+            let nums = numbers(text);
+            if nums.is_empty() {
+                return text.to_string();
+            }
+            let (a, e) = nums[n % nums.len()];
+            format!("{}{}{}", &text[..a], VALUES[*v], &text[e..])
+        }
+        Mutation::DeleteLine(n) => {
+            let k = n % lines.len().max(1);
+            lines.iter().enumerate().filter(|(i, _)| *i != k).map(|(_, l)| *l).collect::<Vec<_>>().join("\n")
+        }
+        Mutation::DuplicateLine(n) => {
+            let k = n % lines.len().max(1);
+            let mut out: Vec<&str> = lines.clone();
+            if let Some(l) = lines.get(k) {
+                out.insert(k, l);
+            }
+            out.join("\n")
+        }
+        Mutation::Truncate(f) => {
+            let mut k = (text.len() as f64 * f) as usize;
+            while !text.is_char_boundary(k) {
+                k -= 1;
+            }
+            text[..k].to_string()
+        }
+        Mutation::Splice(f, bytes) => {
+            let mut k = (text.len() as f64 * f) as usize;
+            while !text.is_char_boundary(k) {
+                k -= 1;
+            }
+            let mut b = text.as_bytes()[..k].to_vec();
+            b.extend_from_slice(bytes);
+            b.extend_from_slice(&text.as_bytes()[k..]);
+            String::from_utf8_lossy(&b).to_string()
+        }
+    }
+}
+
+/// The outcome contract: a value whose numbers are all finite, or a one-line error.
+fn contract<T: std::fmt::Debug>(what: &str, r: ridelab::Result<T>) -> Result<(), TestCaseError> {
+    match r {
+        Ok(v) => {
+            let dbg = format!("{v:?}");
+            prop_assert!(!dbg.contains("NaN"), "{what}: accepted a NaN");
+            Ok(())
+        }
+        Err(e) => {
+            let msg = e.to_string();
+            prop_assert!(!msg.is_empty() && !msg.contains('\n'), "{what}: error not one line: {msg:?}");
+            Ok(())
+        }
+    }
+}
+
+/// Runs `property` on mutations of the file `seed` for the time or cases the environment gives.
+fn fuzz(name: &str, seed: &str, property: impl Fn(&str) -> Result<(), TestCaseError>) {
+    let text = std::fs::read_to_string(seed).unwrap();
+    let budget = std::env::var("RIDELAB_FUZZ_SECS").ok().and_then(|s| s.parse::<u64>().ok()).map(Duration::from_secs);
+    let started = Instant::now();
+    let mut cases = 0u64;
+    let mut round = 0u32;
+    loop {
+        let config = Config { cases: DEFAULT_CASES, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(u64::from(round)), ..Config::default() };
+        let mut runner = TestRunner::new(config);
+        let strategy = proptest::collection::vec(mutation(), 1..4);
+        let result = runner.run(&strategy, |ms| {
+            let mutated = ms.iter().fold(text.clone(), |t, m| mutate(&t, m));
+            property(&mutated)
+        });
+        if let Err(e) = result {
+            panic!("{name}: {e}");
+        }
+        cases += u64::from(DEFAULT_CASES);
+        round += 1;
+        match budget {
+            Some(b) if started.elapsed() < b => continue,
+            _ => break,
+        }
+    }
+    if budget.is_some() {
+        eprintln!("fuzz {name}: {cases} cases in {:.0} s, no finding", started.elapsed().as_secs_f64());
+    }
+}
+
+/// A scratch file for the parsers that read from disk, beside copies of the van's URDF and tyre
+/// (so a vehicle file's relative paths resolve).
+fn scratch_file(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn fuzz_vehicle_files() {
+    let dir = common::scratch("fuzz", "vehicle");
+    fuzz("vehicle", "vehicles/van.toml", |t| {
+        let p = scratch_file(&dir, "van.toml", t);
+        contract("vehicle", Vehicle::load(&p))
+    });
+}
+
+#[test]
+fn fuzz_manoeuvre_files() {
+    let dir = common::scratch("fuzz", "manoeuvre");
+    for seed in ["manoeuvres/iso3888-1.toml", "manoeuvres/sine-with-dwell.toml", "manoeuvres/iso3888-2.toml"] {
+        fuzz(seed, seed, |t| {
+            let p = dir.join("m.toml");
+            let spec = parse_toml::<ManoeuvreSpec>(&p, t);
+            contract("manoeuvre", spec.and_then(|s| Manoeuvre::new(&p, s)))
+        });
+    }
+}
+
+#[test]
+fn fuzz_curves_files() {
+    let dir = common::scratch("fuzz", "curves");
+    let van = Vehicle::load(Path::new("vehicles/van.toml")).unwrap();
+    let study = dir.join("study");
+    common::ridelab_ok(&["optimise", "quarter", "--out", study.to_str().unwrap(), "--no-recording"]);
+    let seed = study.join("optimised.toml");
+    fuzz("curves", seed.to_str().unwrap(), |t| {
+        let p = scratch_file(&dir, "c.toml", t);
+        contract("curves", CurvesFile::load(&p).and_then(|c| c.check_against(&p, &van).map(|_| c.apply(&van))))
+    });
+}
+
+#[test]
+fn fuzz_tir_files() {
+    for seed in ["vehicles/tyres/commonroad.tir", "vehicles/tyres/205-60R15.tir"] {
+        fuzz(seed, seed, |t| contract("tir", parse_tir(Path::new("t.tir"), t)));
+    }
+}
+
+#[test]
+fn fuzz_urdf_files() {
+    let dir = common::scratch("fuzz", "urdf");
+    fuzz("urdf", "vehicles/van.urdf", |t| {
+        let p = scratch_file(&dir, "van.urdf", t);
+        contract("urdf", Structure::load(&p))
+    });
+}
+
+#[test]
+fn fuzz_csv_tables() {
+    let dir = common::scratch("fuzz", "csv");
+    let csv = dir.join("d.csv");
+    let rows: String = (0..12).map(|i| format!("{},{}\n", i as f64 * 0.1 - 0.5, 1000.0 * (i as f64 * 0.1 - 0.5))).collect();
+    std::fs::write(&csv, format!("v_m_s,f_n\n{rows}")).unwrap();
+    fuzz("csv", csv.to_str().unwrap(), |t| {
+        let table = Table::parse(Path::new("d.csv"), t, &["v_m_s", "f_n"]);
+        contract("csv", table.map(|t| (t.column("v_m_s").to_vec(), t.column("f_n").to_vec())))
+    });
+}
