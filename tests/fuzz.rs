@@ -136,20 +136,40 @@ fn contract<T: std::fmt::Debug>(what: &str, r: ridelab::Result<T>) -> Result<(),
     }
 }
 
-/// Runs `property` on mutations of the file `seed` for the time or cases the environment gives.
-fn fuzz(name: &str, seed: &str, property: impl Fn(&str) -> Result<(), TestCaseError>) {
+/// Runs `property` on mutations of the file `seed` for the time or cases the environment gives;
+/// a target with several seeds gives each its `share` of the time.
+fn fuzz(name: &str, seed: &str, share: u32, property: impl Fn(&str) -> Result<(), TestCaseError>) {
     let text = std::fs::read_to_string(seed).unwrap();
-    let budget = std::env::var("RIDELAB_FUZZ_SECS").ok().and_then(|s| s.parse::<u64>().ok()).map(Duration::from_secs);
+    let budget = std::env::var("RIDELAB_FUZZ_SECS")
+        .ok()
+        .and_then(|s| s.parse::<u64>().ok())
+        .map(|s| Duration::from_secs(s) / share);
     let started = Instant::now();
     let mut cases = 0u64;
     let mut round = 0u32;
     loop {
-        let config = Config { cases: DEFAULT_CASES, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(u64::from(round)), ..Config::default() };
+        let config = Config {
+            cases: DEFAULT_CASES,
+            failure_persistence: None,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(u64::from(round)),
+            ..Config::default()
+        };
         let mut runner = TestRunner::new(config);
         let strategy = proptest::collection::vec(mutation(), 1..4);
         let result = runner.run(&strategy, |ms| {
             let mutated = ms.iter().fold(text.clone(), |t, m| mutate(&t, m));
-            property(&mutated)
+            property(&mutated).map_err(|e| {
+                // Where the mutated text first differs, for the report.
+                let at = text.bytes().zip(mutated.bytes()).position(|(a, b)| a != b).unwrap_or(0);
+                let (mut a, mut e2) = (at.saturating_sub(60), (at + 60).min(mutated.len()));
+                while !mutated.is_char_boundary(a) {
+                    a -= 1;
+                }
+                while !mutated.is_char_boundary(e2) {
+                    e2 += 1;
+                }
+                TestCaseError::fail(format!("{e}; input near byte {at}: {:?}", &mutated[a..e2]))
+            })
         });
         if let Err(e) = result {
             panic!("{name}: {e}");
@@ -177,7 +197,7 @@ fn scratch_file(dir: &Path, name: &str, text: &str) -> PathBuf {
 #[test]
 fn fuzz_vehicle_files() {
     let dir = common::scratch("fuzz", "vehicle");
-    fuzz("vehicle", "vehicles/van.toml", |t| {
+    fuzz("vehicle", "vehicles/van.toml", 1, |t| {
         let p = scratch_file(&dir, "van.toml", t);
         contract("vehicle", Vehicle::load(&p))
     });
@@ -187,7 +207,7 @@ fn fuzz_vehicle_files() {
 fn fuzz_manoeuvre_files() {
     let dir = common::scratch("fuzz", "manoeuvre");
     for seed in ["manoeuvres/iso3888-1.toml", "manoeuvres/sine-with-dwell.toml", "manoeuvres/iso3888-2.toml"] {
-        fuzz(seed, seed, |t| {
+        fuzz(seed, seed, 3, |t| {
             let p = dir.join("m.toml");
             let spec = parse_toml::<ManoeuvreSpec>(&p, t);
             contract("manoeuvre", spec.and_then(|s| Manoeuvre::new(&p, s)))
@@ -202,7 +222,7 @@ fn fuzz_curves_files() {
     let study = dir.join("study");
     common::ridelab_ok(&["optimise", "quarter", "--out", study.to_str().unwrap(), "--no-recording"]);
     let seed = study.join("optimised.toml");
-    fuzz("curves", seed.to_str().unwrap(), |t| {
+    fuzz("curves", seed.to_str().unwrap(), 1, |t| {
         let p = scratch_file(&dir, "c.toml", t);
         contract("curves", CurvesFile::load(&p).and_then(|c| c.check_against(&p, &van).map(|_| c.apply(&van))))
     });
@@ -211,14 +231,14 @@ fn fuzz_curves_files() {
 #[test]
 fn fuzz_tir_files() {
     for seed in ["vehicles/tyres/commonroad.tir", "vehicles/tyres/205-60R15.tir"] {
-        fuzz(seed, seed, |t| contract("tir", parse_tir(Path::new("t.tir"), t)));
+        fuzz(seed, seed, 2, |t| contract("tir", parse_tir(Path::new("t.tir"), t)));
     }
 }
 
 #[test]
 fn fuzz_urdf_files() {
     let dir = common::scratch("fuzz", "urdf");
-    fuzz("urdf", "vehicles/van.urdf", |t| {
+    fuzz("urdf", "vehicles/van.urdf", 1, |t| {
         let p = scratch_file(&dir, "van.urdf", t);
         contract("urdf", Structure::load(&p))
     });
@@ -228,9 +248,10 @@ fn fuzz_urdf_files() {
 fn fuzz_csv_tables() {
     let dir = common::scratch("fuzz", "csv");
     let csv = dir.join("d.csv");
-    let rows: String = (0..12).map(|i| format!("{},{}\n", i as f64 * 0.1 - 0.5, 1000.0 * (i as f64 * 0.1 - 0.5))).collect();
+    let rows: String =
+        (0..12).map(|i| format!("{},{}\n", i as f64 * 0.1 - 0.5, 1000.0 * (i as f64 * 0.1 - 0.5))).collect();
     std::fs::write(&csv, format!("v_m_s,f_n\n{rows}")).unwrap();
-    fuzz("csv", csv.to_str().unwrap(), |t| {
+    fuzz("csv", csv.to_str().unwrap(), 1, |t| {
         let table = Table::parse(Path::new("d.csv"), t, &["v_m_s", "f_n"]);
         contract("csv", table.map(|t| (t.column("v_m_s").to_vec(), t.column("f_n").to_vec())))
     });

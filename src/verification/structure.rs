@@ -85,6 +85,12 @@ fn check_tree(path: &Path, robot: &urdf_rs::Robot) -> Result<()> {
         if robot.joints[..i].iter().any(|o| o.name == j.name) {
             return Err(Error::input(path, format!("joint {}", j.name), "defined twice"));
         }
+        let mut numbers: Vec<f64> =
+            j.origin.xyz.0.iter().chain(j.origin.rpy.0.iter()).chain(j.axis.xyz.0.iter()).copied().collect();
+        numbers.extend([j.limit.lower, j.limit.upper, j.limit.effort, j.limit.velocity]);
+        if let Some(x) = numbers.iter().find(|x| !x.is_finite()) {
+            return Err(Error::input(path, format!("joint {}", j.name), format!("holds the non-finite number {x}")));
+        }
         for end in [&j.parent.link, &j.child.link] {
             if !robot.links.iter().any(|l| &l.name == end) {
                 return Err(Error::input(
@@ -96,6 +102,31 @@ fn check_tree(path: &Path, robot: &urdf_rs::Robot) -> Result<()> {
         }
     }
     for l in &robot.links {
+        let mut numbers: Vec<f64> = vec![l.inertial.mass.value];
+        numbers.extend(l.inertial.origin.xyz.0.iter().chain(l.inertial.origin.rpy.0.iter()));
+        let i = &l.inertial.inertia;
+        numbers.extend([i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz]);
+        for v in &l.visual {
+            numbers.extend(v.origin.xyz.0.iter().chain(v.origin.rpy.0.iter()));
+            match &v.geometry {
+                urdf_rs::Geometry::Box { size } if size.0.iter().any(|x| !(*x > 0.0)) => {
+                    return Err(Error::input(path, format!("link {}: visual box", l.name), "sizes must be > 0"));
+                }
+                urdf_rs::Geometry::Cylinder { radius, length } if !(*radius > 0.0 && *length > 0.0) => {
+                    return Err(Error::input(
+                        path,
+                        format!("link {}: visual cylinder", l.name),
+                        "radius and length must be > 0",
+                    ));
+                }
+                urdf_rs::Geometry::Box { size } => numbers.extend(size.0),
+                urdf_rs::Geometry::Cylinder { radius, length } => numbers.extend([*radius, *length]),
+                _ => {}
+            }
+        }
+        if let Some(x) = numbers.iter().find(|x| !x.is_finite()) {
+            return Err(Error::input(path, format!("link {}", l.name), format!("holds the non-finite number {x}")));
+        }
         let parents = robot.joints.iter().filter(|j| j.child.link == l.name).count();
         match (l.name == "chassis", parents) {
             (true, 0) | (false, 1) => {}

@@ -4,6 +4,13 @@
 use crate::foundation::error::{Error, Result};
 use std::path::Path;
 
+/// Largest |abscissa| of a table: compression (m) or velocity (m/s). A suspension's travel and
+/// damper speeds stay far inside it; beyond it the cubic's arithmetic loses its meaning.
+pub const MAX_ABSCISSA: f64 = 100.0;
+
+/// Largest |force| of a table (N).
+pub const MAX_FORCE_N: f64 = 1e7;
+
 /// A tabulated curve `y(x)` with monotone piecewise-cubic (Fritsch-Carlson PCHIP) interpolation.
 ///
 /// Extrapolation rule: beyond either end the curve continues as a straight line with the end
@@ -35,7 +42,7 @@ struct Cell {
 }
 
 impl MonotoneTable {
-    /// Builds the table; `x` must be strictly increasing and `y` non-decreasing (a spring or damper
+    /// Builds the table (abscissae within [`MAX_ABSCISSA`], forces within [`MAX_FORCE_N`]); `x` must be strictly increasing and `y` non-decreasing (a spring or damper
     /// whose force falls with deflection or velocity is not physical). `key` names the table in
     /// errors.
     pub fn new(file: &Path, key: &str, x: &[f64], y: &[f64]) -> Result<Self> {
@@ -52,6 +59,15 @@ impl MonotoneTable {
         for (i, (&xi, &yi)) in x.iter().zip(y).enumerate() {
             if !xi.is_finite() || !yi.is_finite() {
                 return Err(Error::input(file, format!("{key}[{i}]"), "values must be finite"));
+            }
+            if xi.abs() > MAX_ABSCISSA || yi.abs() > MAX_FORCE_N {
+                return Err(Error::input(
+                    file,
+                    format!("{key}[{i}]"),
+                    format!(
+                        "({xi}, {yi}) lies beyond what a suspension sees (|x| <= {MAX_ABSCISSA} m or m/s, |F| <= {MAX_FORCE_N:e} N)"
+                    ),
+                ));
             }
         }
         for i in 1..x.len() {

@@ -17,8 +17,20 @@ impl ManoeuvreSpec {
     pub fn validate(&self, f: &FsPath) -> Result<()> {
         self.validate_road(f)?;
         self.validate_speed(f)?;
-        check_positive(f, "driver.min_look_ahead_m", self.driver.min_look_ahead_m)?;
-        check_range(f, "driver.preview_s", self.driver.preview_s, 0.0, 10.0)?;
+        let d = &self.driver;
+        for (key, v, lo, hi) in [
+            ("driver.min_look_ahead_m", d.min_look_ahead_m, 0.1, 100.0),
+            ("driver.preview_s", d.preview_s, 0.0, 10.0),
+            ("driver.yaw_damping", d.yaw_damping, 0.0, 10.0),
+            ("driver.feedforward_s", d.feedforward_s, 0.0, 5.0),
+            ("driver.speed_kp_per_m_s", d.speed_kp_per_m_s, 0.0, 100.0),
+            ("driver.speed_ki_per_m", d.speed_ki_per_m, 0.0, 100.0),
+        ] {
+            check_range(f, key, v, lo, hi)?;
+        }
+        if let Some(max) = self.criteria.max_roll_deg {
+            check_range(f, "criteria.max_roll_deg", max, 0.0, 180.0)?;
+        }
         check_range(f, "max_time_s", self.max_time_s, 0.1, 3600.0)?;
         self.validate_course(f)?;
         self.validate_ramp(f)?;
@@ -49,8 +61,16 @@ impl ManoeuvreSpec {
         Ok(())
     }
 
-    /// The speed programme: either one target speed or an entry-speed search.
+    /// The speed programme: either one target speed or an entry-speed search; the stop and the
+    /// coasting point on the road.
     fn validate_speed(&self, f: &FsPath) -> Result<()> {
+        for (key, x) in
+            [("speed.stop_after_m", self.speed.stop_after_m), ("speed.coast_from_m", self.speed.coast_from_m)]
+        {
+            if let Some(x) = x {
+                check_range(f, key, x, 0.0, self.road.length_m)?;
+            }
+        }
         match (self.speed.target_kmh, &self.speed.search) {
             (Some(v), None) => check_range(f, "speed.target_kmh", v, 1.0, 250.0).map(|_| ()),
             (None, Some(search)) => self.validate_search(f, search),
