@@ -133,14 +133,14 @@ impl CurvesFile {
     /// another vehicle, a swapped axle or an edited curve is refused; the file's `vehicle`, when it
     /// names a file that exists, is the same file. The scales are what is applied.
     pub fn check_against(&self, path: &Path, vehicle: &Vehicle) -> Result<()> {
-        if let (Ok(a), Ok(b)) = (Path::new(&self.vehicle).canonicalize(), vehicle.path.canonicalize()) {
-            if a != b {
-                return Err(Error::input(
-                    path,
-                    "vehicle",
-                    format!("written for {}, not for {}", self.vehicle, vehicle.path.display()),
-                ));
-            }
+        if let (Ok(a), Ok(b)) = (Path::new(&self.vehicle).canonicalize(), vehicle.path.canonicalize())
+            && a != b
+        {
+            return Err(Error::input(
+                path,
+                "vehicle",
+                format!("written for {}, not for {}", self.vehicle, vehicle.path.display()),
+            ));
         }
         for (name, axle, base) in
             [("front", &self.front, &vehicle.spec.front), ("rear", &self.rear, &vehicle.spec.rear)]

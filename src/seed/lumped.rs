@@ -1,6 +1,7 @@
 //! Lumped ride models of the seed paper: the quarter car (eqs 1-2) for an independent corner and
 //! the half car with antiroll bar (eqs 3-8) for a solid axle, driven at constant speed over a
-//! road profile, integrated by fixed-step classical Runge-Kutta (RK4).
+//! road profile, integrated at a fixed step by the four-step Adams-Bashforth method (one model
+//! evaluation a step; [`Integrator`]), with classical Runge-Kutta (RK4) as the cross-check.
 //!
 //! Coordinates are vertical displacements (m, up positive) and roll angles (rad, ISO 8855:
 //! positive right side down, so a point at lateral offset +y (left) rises by `phi y`), measured

@@ -102,31 +102,7 @@ fn check_tree(path: &Path, robot: &urdf_rs::Robot) -> Result<()> {
         }
     }
     for l in &robot.links {
-        let mut numbers: Vec<f64> = vec![l.inertial.mass.value];
-        numbers.extend(l.inertial.origin.xyz.0.iter().chain(l.inertial.origin.rpy.0.iter()));
-        let i = &l.inertial.inertia;
-        numbers.extend([i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz]);
-        for v in &l.visual {
-            numbers.extend(v.origin.xyz.0.iter().chain(v.origin.rpy.0.iter()));
-            match &v.geometry {
-                urdf_rs::Geometry::Box { size } if size.0.iter().any(|x| !(*x > 0.0)) => {
-                    return Err(Error::input(path, format!("link {}: visual box", l.name), "sizes must be > 0"));
-                }
-                urdf_rs::Geometry::Cylinder { radius, length } if !(*radius > 0.0 && *length > 0.0) => {
-                    return Err(Error::input(
-                        path,
-                        format!("link {}: visual cylinder", l.name),
-                        "radius and length must be > 0",
-                    ));
-                }
-                urdf_rs::Geometry::Box { size } => numbers.extend(size.0),
-                urdf_rs::Geometry::Cylinder { radius, length } => numbers.extend([*radius, *length]),
-                _ => {}
-            }
-        }
-        if let Some(x) = numbers.iter().find(|x| !x.is_finite()) {
-            return Err(Error::input(path, format!("link {}", l.name), format!("holds the non-finite number {x}")));
-        }
+        check_link_numbers(path, l)?;
         let parents = robot.joints.iter().filter(|j| j.child.link == l.name).count();
         match (l.name == "chassis", parents) {
             (true, 0) | (false, 1) => {}
@@ -140,6 +116,39 @@ fn check_tree(path: &Path, robot: &urdf_rs::Robot) -> Result<()> {
             }
             (false, n) => return Err(Error::input(path, format!("link {}", l.name), format!("child of {n} joints"))),
         }
+    }
+    Ok(())
+}
+
+/// Every number of a link finite (mass, inertia, origins, visual sizes) and its visual box and
+/// cylinder sizes positive.
+fn check_link_numbers(path: &Path, l: &urdf_rs::Link) -> Result<()> {
+    let mut numbers: Vec<f64> = vec![l.inertial.mass.value];
+    numbers.extend(l.inertial.origin.xyz.0.iter().chain(l.inertial.origin.rpy.0.iter()));
+    let i = &l.inertial.inertia;
+    numbers.extend([i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz]);
+    for v in &l.visual {
+        numbers.extend(v.origin.xyz.0.iter().chain(v.origin.rpy.0.iter()));
+        match &v.geometry {
+            urdf_rs::Geometry::Box { size } if size.0.iter().any(|x| x.is_nan() || *x <= 0.0) => {
+                return Err(Error::input(path, format!("link {}: visual box", l.name), "sizes must be > 0"));
+            }
+            urdf_rs::Geometry::Cylinder { radius, length }
+                if radius.is_nan() || length.is_nan() || *radius <= 0.0 || *length <= 0.0 =>
+            {
+                return Err(Error::input(
+                    path,
+                    format!("link {}: visual cylinder", l.name),
+                    "radius and length must be > 0",
+                ));
+            }
+            urdf_rs::Geometry::Box { size } => numbers.extend(size.0),
+            urdf_rs::Geometry::Cylinder { radius, length } => numbers.extend([*radius, *length]),
+            _ => {}
+        }
+    }
+    if let Some(x) = numbers.iter().find(|x| !x.is_finite()) {
+        return Err(Error::input(path, format!("link {}", l.name), format!("holds the non-finite number {x}")));
     }
     Ok(())
 }

@@ -1,0 +1,319 @@
+//! Hostile but realistic input (issue 11): every case that used to abort, hang, pass falsely,
+//! write NaN or nonsense, mislead or leave half-written outputs now gives a one-line error (or
+//! a failing verdict), exit 1, and writes nothing it should not.
+
+mod common;
+
+use common::{edited_copy, fails_with, ridelab, ridelab_ok, scratch};
+use std::path::{Path, PathBuf};
+
+/// A copy of `vehicles/` (vehicle, URDF, tyres) in `dir`, so that edits resolve relative paths.
+fn vehicles_in(dir: &Path) -> PathBuf {
+    let v = dir.join("vehicles");
+    std::fs::create_dir_all(v.join("tyres")).unwrap();
+    for f in ["van.toml", "van.urdf", "tyres/commonroad.tir", "tyres/205-60R15.tir"] {
+        std::fs::copy(Path::new("vehicles").join(f), v.join(f)).unwrap();
+    }
+    v
+}
+
+/// A copy of `manoeuvres/` in `dir`.
+fn manoeuvres_in(dir: &Path) -> PathBuf {
+    let m = dir.join("manoeuvres");
+    std::fs::create_dir_all(&m).unwrap();
+    for e in std::fs::read_dir("manoeuvres").unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, m.join(p.file_name().unwrap())).unwrap();
+    }
+    m
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn an_sis_file_that_names_itself_or_its_caller_is_an_error_not_a_stack_overflow() {
+    let dir = scratch("hostile", "sis");
+    let m = manoeuvres_in(&dir);
+    // The fishhook's amplitude comes from an SIS file: point it at the fishhook itself.
+    let own =
+        edited_copy(&m, "manoeuvres/fishhook.toml", "self.toml", "sis_file = \"sis.toml\"", "sis_file = \"self.toml\"");
+    fails_with(
+        &ridelab(&["run", s(&own), "--no-recording", "--out", s(&dir.join("o"))]),
+        &["self.toml", "steering.type", "ramp"],
+    );
+    // Two files naming each other.
+    edited_copy(&m, "manoeuvres/fishhook.toml", "a.toml", "sis_file = \"sis.toml\"", "sis_file = \"b.toml\"");
+    let b = edited_copy(&m, "manoeuvres/fishhook.toml", "b.toml", "sis_file = \"sis.toml\"", "sis_file = \"a.toml\"");
+    fails_with(&ridelab(&["check", s(&b)]), &["a.toml", "steering.type"]);
+}
+
+#[test]
+fn grid_sizes_iterations_durations_and_sample_counts_have_stated_caps() {
+    let out = scratch("hostile", "caps").join("o");
+    let o = s(&out);
+    fails_with(&ridelab(&["study", "--n", "100000", "--out", o]), &["--n", "2 to 201"]);
+    fails_with(&ridelab(&["grid", "quarter", "--n", "3000", "--out", o]), &["--n", "2 to 201"]);
+    fails_with(&ridelab(&["optimise", "quarter", "--max-iterations", "0", "--out", o]), &["--max-iterations"]);
+    fails_with(&ridelab(&["optimise", "quarter", "--weights", "0,0,0", "--out", o]), &["--weights", "all 0"]);
+    // The flag the user gave, not a key they never wrote (it said `road.dx_m`).
+    let e = ridelab(&["optimise", "quarter", "--duration-s", "1e9", "--out", o]);
+    fails_with(&e, &["--duration-s", "[1, 1000]"]);
+    assert!(!String::from_utf8_lossy(&e.stderr).contains("dx_m"));
+    // 1e6 m at 0.05 m is 20 000 001 samples, one above the limit: said as such.
+    let r = ridelab(&["road", "--class", "C", "--length", "1000000", "--dx", "0.05", "--out", s(&out.join("r.csv"))]);
+    fails_with(&r, &["--length", "20000001 samples", "limit of 20000000"]);
+    assert!(!out.exists(), "nothing written");
+    // The caps are in --help.
+    let help = String::from_utf8_lossy(&ridelab_ok(&["grid", "--help"]).stdout).to_string();
+    assert!(help.contains("2 to 201"), "{help}");
+}
+
+#[test]
+fn a_manoeuvre_that_does_not_complete_its_course_fails() {
+    let dir = scratch("hostile", "incomplete");
+    let m = manoeuvres_in(&dir);
+    // Stopping before the cones, or a time limit of 2 s: the van never reaches them.
+    for (name, from, to) in [
+        ("early-stop.toml", "stop_after_m = 330.0", "stop_after_m = 150.0"),
+        ("short.toml", "max_time_s = 40.0", "max_time_s = 2.0"),
+    ] {
+        let p = edited_copy(&m, "manoeuvres/iso3888-1.toml", name, from, to);
+        let junit = dir.join(format!("{name}.xml"));
+        let o = ridelab(&["check", s(&p), "--junit", s(&junit)]);
+        assert_eq!(o.status.code(), Some(1), "{name}: check must fail");
+        let table = String::from_utf8_lossy(&o.stdout);
+        assert!(table.lines().any(|l| l.contains("course completed") && l.ends_with("FAIL")), "{table}");
+        let xml = std::fs::read_to_string(&junit).unwrap();
+        assert!(xml.contains("failure message=\"course completed = 0 (limit 1)\""), "{xml}");
+        let out = dir.join(format!("{name}.out"));
+        ridelab_ok(&["run", s(&p), "--no-recording", "--out", s(&out)]);
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        assert_eq!(summary["pass"], false);
+        assert_eq!(summary["metrics"]["course_completed"], false);
+    }
+}
+
+#[test]
+fn fit_damper_refuses_flat_and_backwards_data_and_says_when_eq_16_does_not_fit() {
+    let dir = scratch("hostile", "fit");
+    let v = [-1.0, -0.5, -0.25, -0.1, 0.0, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0];
+    let f = [-1000.0, -700.0, -450.0, -220.0, 0.0, 350.0, 750.0, 1300.0, 2200.0, 2900.0, 3500.0];
+    let write = |name: &str, rows: &dyn Fn(f64, f64) -> String| {
+        let p = dir.join(name);
+        let body: String = v.iter().zip(f).map(|(v, f)| rows(*v, f)).collect();
+        std::fs::write(&p, format!("v_m_s,f_n\n{body}")).unwrap();
+        p
+    };
+    let zero = write("zero.csv", &|v, _| format!("{v},0\n"));
+    fails_with(&ridelab(&["fit-damper", s(&zero), "--out", s(&dir.join("z.toml"))]), &["zero.csv", "f_n", "all equal"]);
+    let back = write("back.csv", &|v, f| format!("{v},{}\n", -f));
+    fails_with(
+        &ridelab(&["fit-damper", s(&back), "--out", s(&dir.join("b.toml"))]),
+        &["back.csv", "f_n", "oppose motion"],
+    );
+    assert!(!dir.join("z.toml").exists() && !dir.join("b.toml").exists());
+    // The van's own digressive front damper: eq 16 with k, q >= 0 cannot bend that way. The fit is
+    // written, with a warning, and its exponents keep the signs the form assumes.
+    let van = write("van.csv", &|v, f| format!("{v},{f}\n"));
+    let o = ridelab_ok(&["fit-damper", s(&van), "--out", s(&dir.join("v.toml")), "--json"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("warning") && err.contains("R^2"), "{err}");
+    let fit: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(fit["k_s_per_m"].as_f64().unwrap() >= 0.0 && fit["q_s_per_m"].as_f64().unwrap() >= 0.0, "{fit}");
+    assert!(fit["cancellation"].as_f64().unwrap().is_finite());
+}
+
+#[test]
+fn comfort_and_steering_inputs_out_of_range_are_errors_not_inf_or_nan() {
+    let dir = scratch("hostile", "ranges");
+    let csv = dir.join("huge.csv");
+    let rows: String =
+        (0..64).map(|i| format!("{},{}\n", i as f64 * 0.01, if i % 2 == 0 { 1e160 } else { -1e160 })).collect();
+    std::fs::write(&csv, format!("t_s,a_m_s2\n{rows}")).unwrap();
+    fails_with(&ridelab(&["comfort", s(&csv), "--weighting", "wk"]), &["huge.csv", "a_m_s2", "overflow"]);
+    let m = manoeuvres_in(&dir);
+    for (name, src, from, to, key) in [
+        (
+            "step.toml",
+            "manoeuvres/step-steer.toml",
+            "amplitude = { sis_multiple = 1.33, sis_file = \"sis.toml\" }",
+            "amplitude = { deg = 1e6 }",
+            "steering.amplitude.deg",
+        ),
+        (
+            "f0.toml",
+            "manoeuvres/sine-with-dwell.toml",
+            "frequency_hz = 0.7",
+            "frequency_hz = 0.0",
+            "steering.frequency_hz",
+        ),
+        (
+            "f1e6.toml",
+            "manoeuvres/sine-with-dwell.toml",
+            "frequency_hz = 0.7",
+            "frequency_hz = 1e6",
+            "steering.frequency_hz",
+        ),
+        ("dwell.toml", "manoeuvres/sine-with-dwell.toml", "dwell_s = 0.5", "dwell_s = -0.5", "steering.dwell_s"),
+        ("bump.toml", "manoeuvres/iso3888-1.toml", "height_m = 0.04", "height_m = 100.0", "height_m"),
+    ] {
+        let p = edited_copy(&m, src, name, from, to);
+        fails_with(&ridelab(&["check", s(&p)]), &[name, key]);
+    }
+}
+
+#[test]
+fn designs_that_cannot_be_simulated_are_infeasible_with_a_reason_not_nan() {
+    let dir = scratch("hostile", "soft");
+    let v = vehicles_in(&dir);
+    // A 100 N/m front spring: the scaled designs leave finite values.
+    let soft = edited_copy(&v, "vehicles/van.toml", "soft.toml", "rate_n_per_m = 33577.0", "rate_n_per_m = 100.0");
+    let out = dir.join("g");
+    ridelab_ok(&["grid", "quarter", "--n", "9", "--vehicle", s(&soft), "--out", s(&out), "--no-recording"]);
+    let grid = std::fs::read_to_string(out.join("grid.csv")).unwrap();
+    assert!(!grid.contains("NaN"), "{grid}");
+    assert!(grid.lines().next().unwrap().ends_with(",reason"));
+    assert!(grid.lines().skip(1).any(|l| l.contains("not simulable")), "{grid}");
+    let opt = dir.join("o");
+    ridelab_ok(&["optimise", "quarter", "--vehicle", s(&soft), "--out", s(&opt), "--no-recording"]);
+    let history = std::fs::read_to_string(opt.join("history.csv")).unwrap();
+    assert!(!history.contains("NaN"), "{history}");
+    // A base design the lumped model cannot run: an error that suggests the cause.
+    let stiff = edited_copy(
+        &v,
+        "vehicles/van.toml",
+        "stiff.toml",
+        "vertical_stiffness_n_per_m = 212642.0",
+        "vertical_stiffness_n_per_m = 1e12",
+    );
+    fails_with(
+        &ridelab(&["optimise", "quarter", "--vehicle", s(&stiff), "--out", s(&dir.join("x"))]),
+        &["base design", "dt_s"],
+    );
+}
+
+#[test]
+fn a_tir_file_without_a_coefficient_the_magic_formula_needs_names_it() {
+    let text = std::fs::read_to_string("vehicles/tyres/commonroad.tir").unwrap();
+    let without: String = text.lines().filter(|l| !l.starts_with("PDY1")).map(|l| format!("{l}\n")).collect();
+    let e = ridelab::verification::tyre::parse_tir(Path::new("no-pdy1.tir"), &without).unwrap_err().to_string();
+    assert!(e.contains("no-pdy1.tir") && e.contains("PDY1") && !e.contains('\n'), "{e}");
+}
+
+#[test]
+fn curves_for_another_vehicle_swapped_edited_or_of_the_wrong_model_are_refused() {
+    let dir = scratch("hostile", "curves");
+    let study = dir.join("o");
+    ridelab_ok(&["optimise", "quarter", "--out", s(&study), "--no-recording"]);
+    let good = study.join("optimised.toml");
+    ridelab_ok(&["inspect", "--curves", s(&good), "--json"]);
+    let text = std::fs::read_to_string(&good).unwrap();
+    let write = |name: &str, t: String| {
+        let p = dir.join(name);
+        std::fs::write(&p, t).unwrap();
+        p
+    };
+    let rear = write("rear.toml", text.replace("[front", "[rear"));
+    fails_with(&ridelab(&["inspect", "--curves", s(&rear)]), &["rear.toml", "rear.spring"]);
+    let full = write("full.toml", text.replacen("model = \"quarter\"", "model = \"full\"", 1));
+    fails_with(&ridelab(&["inspect", "--curves", s(&full)]), &["full.toml", "front.model"]);
+    let edited = write("edited.toml", text.replacen("rate_n_per_m = ", "rate_n_per_m = -", 1));
+    fails_with(&ridelab(&["inspect", "--curves", s(&edited)]), &["edited.toml", "front.spring"]);
+    let other = write("other.toml", text.replace("vehicle = \"vehicles/van.toml\"", "vehicle = \"Cargo.toml\""));
+    fails_with(&ridelab(&["check", "manoeuvres/ride.toml", "--curves", s(&other)]), &["other.toml", "vehicle"]);
+}
+
+#[test]
+fn a_bom_in_a_csv_header_is_not_part_of_the_column_name() {
+    let dir = scratch("hostile", "bom");
+    let csv = dir.join("bom.csv");
+    let rows: String = (0..64).map(|i| format!("{},{}\n", i as f64 * 0.01, (i as f64 * 0.6).sin())).collect();
+    std::fs::write(&csv, format!("\u{feff}t_s,a_m_s2\n{rows}")).unwrap();
+    ridelab_ok(&["comfort", s(&csv), "--weighting", "wk"]);
+}
+
+#[test]
+fn urdf_faults_are_named_as_they_are() {
+    let dir = scratch("hostile", "urdf");
+    let v = vehicles_in(&dir);
+    let vehicle = s(&v.join("van.toml")).to_string();
+    let urdf = std::fs::read_to_string("vehicles/van.urdf").unwrap();
+    let inspect_with = |text: String| {
+        std::fs::write(v.join("van.urdf"), text).unwrap();
+        ridelab(&["inspect", "--vehicle", &vehicle])
+    };
+    // A link joined to nothing.
+    let lonely = urdf.replacen("</robot>", "  <link name=\"spare_wheel\"/>\n</robot>", 1);
+    fails_with(&inspect_with(lonely), &["van.urdf", "link spare_wheel", "joined to nothing"]);
+    // A link defined twice.
+    let twice = urdf.replacen("</robot>", "  <link name=\"rear_axle_heave\"/>\n</robot>", 1);
+    fails_with(&inspect_with(twice), &["van.urdf", "link rear_axle_heave", "defined twice"]);
+    // The rear axle ahead of the CoG: the value as written, with its sign.
+    let ahead = urdf.replacen("xyz=\"-1.3211 0 -0.47650\"", "xyz=\"1.3211 0 -0.47650\"", 1);
+    fails_with(&inspect_with(ahead), &["van.urdf", "rear_axle_bounce: origin x", "1.3211 disagrees", "-1.3211"]);
+    std::fs::write(v.join("van.urdf"), &urdf).unwrap();
+    // A tyre file for another tyre size.
+    let tir = std::fs::read_to_string("vehicles/tyres/commonroad.tir").unwrap();
+    let big = tir.replacen("UNLOADED_RADIUS           = 0.344", "UNLOADED_RADIUS           = 0.50", 1);
+    assert_ne!(big, tir);
+    std::fs::write(v.join("tyres/commonroad.tir"), big).unwrap();
+    fails_with(
+        &ridelab(&["inspect", "--vehicle", &vehicle]),
+        &["commonroad.tir", "UNLOADED_RADIUS", "rolling_radius_m"],
+    );
+}
+
+#[test]
+fn a_command_that_fails_midway_leaves_no_output_behind() {
+    // An FMVSS 126 series on a 20 m road: the first amplitude runs, the second leaves the road.
+    // c9fb417 left the first run's sub-directory (and six files) behind; now nothing is written.
+    let dir = scratch("hostile", "midway");
+    let m = manoeuvres_in(&dir);
+    let narrow = edited_copy(&m, "manoeuvres/sine-with-dwell.toml", "narrow.toml", "width_m = 60.0", "width_m = 20.0");
+    let out = dir.join("out");
+    fails_with(&ridelab(&["run", s(&narrow), "--out", s(&out)]), &["left the road surface"]);
+    assert!(!out.exists(), "a failed run leaves no output directory");
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("partial"))
+        .collect();
+    assert!(leftovers.is_empty(), "staging left behind: {leftovers:?}");
+    // A successful run into an existing directory replaces what it writes, leaves the rest.
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    std::fs::write(out.join("summary.json"), "stale").unwrap();
+    ridelab_ok(&["run", "manoeuvres/ride.toml", "--out", s(&out), "--no-recording"]);
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    assert!(std::fs::read_to_string(out.join("summary.json")).unwrap().contains("\"pass\""));
+}
+
+#[test]
+fn a_tyre_too_stiff_for_the_time_step_is_refused_before_it_can_fake_a_result() {
+    // A 1e8 N/m tyre hops at 250 Hz: four steps a period at 1 kHz. It used to complete ISO 3888-1
+    // with a peak lateral acceleration of 3.7 g.
+    let dir = scratch("hostile", "stiff");
+    let v = vehicles_in(&dir);
+    let stiff = edited_copy(
+        &v,
+        "vehicles/van.toml",
+        "stiff.toml",
+        "vertical_stiffness_n_per_m = 212642.0",
+        "vertical_stiffness_n_per_m = 1e8",
+    );
+    fails_with(
+        &ridelab(&["run", "manoeuvres/iso3888-1.toml", "--vehicle", s(&stiff), "--out", s(&dir.join("o"))]),
+        &["stiff.toml", "tyre.vertical_stiffness_n_per_m", "250 Hz"],
+    );
+}
+
+#[test]
+fn usage_errors_exit_2_as_the_readme_says() {
+    let o = ridelab(&["run", "--no-such-flag"]);
+    assert_eq!(o.status.code(), Some(2));
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    assert!(readme.contains("| 2 |"), "the README's exit-code table names 2");
+}
