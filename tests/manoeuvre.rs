@@ -128,6 +128,32 @@ fn the_default_van_passes_iso3888_1_at_80_kmh_without_a_cone_hit() {
 }
 
 #[test]
+fn iso3888_1_headline_metrics_come_from_the_lane_change_not_the_stop() {
+    // The measurement window is the test section, from the entry gate (200 m) to the end of the
+    // exit lane (310 m): its peak yaw rate is the lane change's, by hand from the samples there.
+    // The stop after it (locked rear wheels, a spin at 1 m/s) stays in the whole-run extremes.
+    let file = Path::new("manoeuvres/iso3888-1.toml");
+    let spec = ManoeuvreSpec::load(file).unwrap();
+    let v = van();
+    let (course, t) = run(&spec, file, &v).unwrap();
+    let m = compute(&v, &course, &t);
+    assert_eq!(m.window.what, "test section");
+    let by_hand = t
+        .states
+        .iter()
+        .filter(|s| (200.0..=310.0).contains(&s.position_m[0]))
+        .map(|s| s.angular_velocity_body_rad_s[2].abs().to_degrees())
+        .fold(0.0, f64::max);
+    assert_eq!(m.peak_yaw_rate_deg_s, by_hand);
+    assert!(m.whole_run.peak_yaw_rate_deg_s >= m.peak_yaw_rate_deg_s);
+    let (from, to) = (m.window.from_s, m.window.to_s);
+    let at = |x: f64| t.states.iter().find(|s| s.position_m[0] >= x).unwrap().t_s;
+    assert!((from - at(200.0)).abs() < 2e-3 && to < at(310.0001), "window {from} to {to} s");
+    // Sideslip only above 5 m/s: no +-180 deg from the van rocking at standstill.
+    assert!(m.whole_run.max_abs_sideslip_deg < 30.0, "{}", m.whole_run.max_abs_sideslip_deg);
+}
+
+#[test]
 fn check_exits_non_zero_and_writes_junit_failures() {
     let dir = std::env::temp_dir().join(format!("ridelab-check-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -1113,6 +1139,7 @@ fn fmvss126_measures_match_a_synthetic_run_worked_by_hand() {
         start_m: [0.0, 0.0],
         entry_x_m: None,
         end_x_m: None,
+        window_x_m: None,
     };
     let f = compute(&van(), &course, &t).fmvss126.expect("the measures are taken");
     let rel = |a: f64, b: f64| (a / b - 1.0).abs();
@@ -1166,6 +1193,7 @@ fn cone_hits_follow_the_body_footprint_placed_by_hand() {
         start_m: [0.0, 0.0],
         entry_x_m: None,
         end_x_m: None,
+        window_x_m: None,
     };
     let hits = compute(&v, &course, &t).cone_hits;
     for (cone, &(_, _, inside)) in cones.iter().zip(&body) {

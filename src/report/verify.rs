@@ -34,6 +34,14 @@ fn rows(m: &Metrics) -> Vec<(String, f64)> {
     for (k, c) in CORNERS.iter().chain(["seat"].iter()).enumerate() {
         r.push((format!("Wk-weighted body acceleration RMS {c} (m/s^2)"), m.body_accel_wk_rms_m_s2[k]));
     }
+    let w = &m.whole_run;
+    r.extend([
+        ("whole run: max |roll| (deg)".to_string(), w.max_abs_roll_deg),
+        ("whole run: max |roll rate| (deg/s)".into(), w.max_abs_roll_rate_deg_s),
+        ("whole run: peak yaw rate (deg/s)".into(), w.peak_yaw_rate_deg_s),
+        ("whole run: peak lateral acceleration (m/s^2)".into(), w.peak_lateral_accel_m_s2),
+        ("whole run: max |sideslip| (deg)".into(), w.max_abs_sideslip_deg),
+    ]);
     r
 }
 
@@ -67,12 +75,14 @@ pub fn write_report(dir: &Path, vehicle: &Path, curves: &Path, comparisons: &[Co
     );
     for c in comparisons {
         let stem = c.manoeuvre.stem();
-        let _ = write!(
+        let _ = write!(md, "\n## {} (`{}`)\n\n", c.name(), c.manoeuvre.file.display());
+        let (wd, wo) = (&c.default.metrics.window, &c.optimised.metrics.window);
+        let _ = writeln!(
             md,
-            "\n## {} (`{}`)\n\n| metric | default | optimised | change |\n|---|---|---|---|\n",
-            c.name(),
-            c.manoeuvre.file.display()
+            "Over the {}: t = {:.2} to {:.2} s (default), {:.2} to {:.2} s (optimised); cone hits and two-wheel lift over the whole run, whose extremes (approach and stop included) are the rows `whole run`. Sideslip only above 5 m/s.\n",
+            wd.what, wd.from_s, wd.to_s, wo.from_s, wo.to_s
         );
+        md.push_str("| metric | default | optimised | change |\n|---|---|---|---|\n");
         for ((label, a), (_, b)) in rows(&c.default.metrics).into_iter().zip(rows(&c.optimised.metrics)) {
             let change = if a.abs() > 1e-12 { format!("{:+.1} %", 100.0 * (b - a) / a.abs()) } else { "-".into() };
             let _ = writeln!(md, "| {} | {a:.4} | {b:.4} | {change} |", label.replace('|', "\\|"));

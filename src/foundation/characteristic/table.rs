@@ -70,7 +70,15 @@ impl MonotoneTable {
                 ));
             }
         }
+        let span = x[x.len() - 1] - x[0];
         for i in 1..x.len() {
+            if x[i] > x[i - 1] && x[i] - x[i - 1] < 1e-6 * span {
+                return Err(Error::input(
+                    file,
+                    format!("{key}[{i}]"),
+                    format!("{:e} is too close to {:e} (the slope between them would overflow)", x[i], x[i - 1]),
+                ));
+            }
             if x[i] <= x[i - 1] {
                 return Err(Error::input(
                     file,

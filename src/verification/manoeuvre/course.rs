@@ -111,6 +111,10 @@ pub struct Course {
     /// Where a lane-change course ends (m), the end of its last lane: a run that does not get
     /// there has not completed the course.
     pub end_x_m: Option<f64>,
+    /// The test section (m, CoG x) over which the headline metrics are taken: a lane change
+    /// from its entry gate to the end of its exit lane, a straight course its rough section;
+    /// `None`: the open-loop steer or the whole run sets it (`verification::metrics`).
+    pub window_x_m: Option<(f64, f64)>,
 }
 
 /// Spacing of the reference path's samples (m).
@@ -129,6 +133,7 @@ impl ManoeuvreSpec {
                 start_m: START_M,
                 entry_x_m: None,
                 end_x_m: None,
+                window_x_m: self.road.rough.as_ref().map(|r| (r.from_m, r.to_m)),
             }),
             CourseSpec::ConstantRadius { radius_m } => {
                 let centre_m = [0.5 * self.road.length_m, 0.0];
@@ -138,17 +143,32 @@ impl ManoeuvreSpec {
                     start_m: [centre_m[0], -radius_m],
                     entry_x_m: None,
                     end_x_m: None,
+                    window_x_m: None,
                 })
             }
             CourseSpec::Iso3888_2 { entry_x_m } => {
                 let (cones, y) = self.iso3888_2(file, width_m, entry_x_m, n)?;
-                let end_x_m = Some(entry_x_m + 61.0);
-                Ok(Course { path: lateral(y), cones, start_m: START_M, entry_x_m: Some(entry_x_m), end_x_m })
+                let (end_x_m, window_x_m) = (Some(entry_x_m + 61.0), Some((entry_x_m, entry_x_m + 61.0)));
+                Ok(Course {
+                    path: lateral(y),
+                    cones,
+                    start_m: START_M,
+                    entry_x_m: Some(entry_x_m),
+                    end_x_m,
+                    window_x_m,
+                })
             }
             CourseSpec::Iso3888_1 { entry_x_m } => {
                 let (cones, y) = self.iso3888_1(file, width_m, entry_x_m, n)?;
-                let end_x_m = Some(entry_x_m + 110.0);
-                Ok(Course { path: lateral(y), cones, start_m: START_M, entry_x_m: Some(entry_x_m), end_x_m })
+                let (end_x_m, window_x_m) = (Some(entry_x_m + 110.0), Some((entry_x_m, entry_x_m + 110.0)));
+                Ok(Course {
+                    path: lateral(y),
+                    cones,
+                    start_m: START_M,
+                    entry_x_m: Some(entry_x_m),
+                    end_x_m,
+                    window_x_m,
+                })
             }
         }
     }

@@ -19,6 +19,7 @@ use crate::foundation::signal::{Psd, rms, welch_psd};
 use crate::foundation::vehicle::Vehicle;
 use crate::verification::manoeuvre::driver::SteeringRobot;
 use crate::verification::manoeuvre::{Cone, Course, Ending, Telemetry};
+use crate::verification::sim::VehicleState;
 use serde::Serialize;
 
 /// Two-wheel lift threshold, NHTSA: 2 in (m).
@@ -40,6 +41,11 @@ pub struct Metrics {
     pub ending: Ending,
     /// Duration (s).
     pub duration_s: f64,
+    /// Where the headline metrics below were taken (the test section); cone hits, two-wheel
+    /// lift, rollover and the standards' measures cover the whole run.
+    pub window: MeasurementWindow,
+    /// The same extremes over the whole run, the approach and the stop included.
+    pub whole_run: RunExtremes,
     /// Largest |roll angle| (deg).
     pub max_abs_roll_deg: f64,
     /// Largest |roll rate| (deg/s).
@@ -50,7 +56,8 @@ pub struct Metrics {
     pub rms_yaw_rate_deg_s: f64,
     /// Largest |lateral acceleration| (m/s^2).
     pub peak_lateral_accel_m_s2: f64,
-    /// Largest |sideslip| at the CoG (deg).
+    /// Largest |sideslip| at the CoG (deg), over samples faster than
+    /// [`SIDESLIP_MIN_SPEED_M_S`].
     pub max_abs_sideslip_deg: f64,
     /// Largest |lateral deviation| of the CoG from the reference path (m).
     pub max_path_deviation_m: f64,
@@ -160,16 +167,90 @@ fn psds_in_hz<S: serde::Serializer>(psds: &[Psd], s: S) -> Result<S::Ok, S::Erro
     seq.end()
 }
 
+/// The test section of a run in time: the samples `from..to` and what they are.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MeasurementWindow {
+    /// What the window is: `test section`, `from the steer start`, `whole run`.
+    pub what: &'static str,
+    /// First sample's time (s).
+    pub from_s: f64,
+    /// Last sample's time (s).
+    pub to_s: f64,
+    /// Samples `from..to` of the telemetry.
+    #[serde(skip)]
+    pub samples: (usize, usize),
+}
+
+/// Extremes of a run's motion (deg, deg/s, m/s^2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunExtremes {
+    /// Largest |roll angle| (deg).
+    pub max_abs_roll_deg: f64,
+    /// Largest |roll rate| (deg/s).
+    pub max_abs_roll_rate_deg_s: f64,
+    /// Largest |yaw rate| (deg/s).
+    pub peak_yaw_rate_deg_s: f64,
+    /// Largest |lateral acceleration| (m/s^2).
+    pub peak_lateral_accel_m_s2: f64,
+    /// Largest |sideslip| above [`SIDESLIP_MIN_SPEED_M_S`] (deg).
+    pub max_abs_sideslip_deg: f64,
+}
+
+/// Sideslip is taken only above this speed (m/s): near standstill `atan(v_y / v_x)` swings to
+/// +-180 deg as the van rocks on its springs (it read 179.9 deg after the ISO 3888-1 stop).
+pub const SIDESLIP_MIN_SPEED_M_S: f64 = 5.0;
+
+/// Fewest samples a window needs (0.1 s at 1 kHz); a shorter one (a course never reached) falls
+/// back to the whole run.
+const MIN_WINDOW_SAMPLES: usize = 100;
+
+/// The test section of run `t` on `course`: the samples whose CoG lies in the course's window
+/// (a lane change from its entry gate to the end of its exit lane, a straight course's rough
+/// section); for an open-loop steer, from the steer start to the end of the record; else the
+/// whole run.
+pub fn measurement_window(course: &Course, t: &Telemetry) -> MeasurementWindow {
+    let s = &t.states;
+    let (what, from, to) = if let Some((a, b)) = course.window_x_m {
+        let from = s.iter().position(|x| x.position_m[0] >= a).unwrap_or(s.len());
+        let to = s[from..].iter().position(|x| x.position_m[0] > b).map_or(s.len(), |i| from + i);
+        ("test section", from, to)
+    } else if let Some((start, _)) = t.steer_window_s {
+        ("from the steer start", s.iter().position(|x| x.t_s >= start).unwrap_or(s.len()), s.len())
+    } else {
+        ("whole run", 0, s.len())
+    };
+    let (what, from, to) =
+        if to.saturating_sub(from) < MIN_WINDOW_SAMPLES { ("whole run", 0, s.len()) } else { (what, from, to) };
+    let time = |i: usize| s.get(i).map_or(0.0, |x| x.t_s);
+    MeasurementWindow { what, from_s: time(from), to_s: time(to.saturating_sub(1)), samples: (from, to) }
+}
+
+/// The extremes of `states`.
+fn extremes(states: &[VehicleState]) -> RunExtremes {
+    let deg = f64::to_degrees;
+    let fast = |x: &&VehicleState| x.velocity_body_m_s[0].hypot(x.velocity_body_m_s[1]) > SIDESLIP_MIN_SPEED_M_S;
+    RunExtremes {
+        max_abs_roll_deg: deg(max_abs(states.iter().map(|x| x.roll_pitch_yaw_rad[0]))),
+        max_abs_roll_rate_deg_s: deg(max_abs(states.iter().map(|x| x.angular_velocity_body_rad_s[0]))),
+        peak_yaw_rate_deg_s: deg(max_abs(states.iter().map(|x| x.angular_velocity_body_rad_s[2]))),
+        peak_lateral_accel_m_s2: max_abs(states.iter().map(|x| x.acceleration_body_m_s2[1])),
+        max_abs_sideslip_deg: deg(max_abs(states.iter().filter(fast).map(|x| x.sideslip_rad))),
+    }
+}
+
 /// Computes the metrics of a run.
 pub fn compute(vehicle: &Vehicle, course: &Course, t: &Telemetry) -> Metrics {
-    let s = &t.states;
+    let window = measurement_window(course, t);
+    let (i0, i1) = window.samples;
+    let whole = &t.states;
+    let s = &t.states[i0..i1];
     let g = &vehicle.spec.geometry;
     let fs = 1.0 / t.dt_s;
     // Cone hits: a cone inside the body's footprint (length x width, centred between the axles).
     let half = [0.5 * g.length_m, 0.5 * g.width_m];
     let centre_offset = 0.5 * (g.cg_to_front_axle_m - g.cg_to_rear_axle_m);
     let mut cone_hits: Vec<ConeHit> = Vec::new();
-    for st in s {
+    for st in whole {
         let yaw = st.roll_pitch_yaw_rad[2];
         let (c, sn) = (yaw.cos(), yaw.sin());
         let cx = st.position_m[0] + centre_offset * c;
@@ -182,7 +263,7 @@ pub fn compute(vehicle: &Vehicle, course: &Course, t: &Telemetry) -> Metrics {
             }
         }
     }
-    let lift = s
+    let lift = whole
         .iter()
         .map(|st| st.corners[0].lift_m.min(st.corners[2].lift_m).max(st.corners[1].lift_m.min(st.corners[3].lift_m)));
     let max_two_wheel_lift_m = lift.fold(0.0, f64::max);
@@ -200,23 +281,26 @@ pub fn compute(vehicle: &Vehicle, course: &Course, t: &Telemetry) -> Metrics {
         [-g.cg_to_rear_axle_m, -0.5 * vehicle.rear.track_m],
         vehicle.seat_point_m(),
     ];
-    let body: Vec<Vec<f64>> = points.iter().map(|p| body_point_accel_m_s2(t, *p)).collect();
+    let body: Vec<Vec<f64>> = points.iter().map(|p| body_point_accel_m_s2(t, *p)[i0..i1].to_vec()).collect();
     let body_accel_wk_rms_m_s2 = std::array::from_fn(|i| rms(&weight_frequency_domain(Weighting::Wk, &body[i], fs)));
     let wheel: Vec<Vec<f64>> = (0..4).map(|k| s.iter().map(|st| st.corners[k].wheel_accel_z_m_s2).collect()).collect();
     let deg = f64::to_degrees;
+    let e = extremes(s);
     Metrics {
         ending: t.ending,
-        duration_s: s.last().map_or(0.0, |x| x.t_s),
-        max_abs_roll_deg: deg(max_abs(s.iter().map(|x| x.roll_pitch_yaw_rad[0]))),
-        max_abs_roll_rate_deg_s: deg(max_abs(s.iter().map(|x| x.angular_velocity_body_rad_s[0]))),
-        peak_yaw_rate_deg_s: deg(max_abs(s.iter().map(|x| x.angular_velocity_body_rad_s[2]))),
+        duration_s: whole.last().map_or(0.0, |x| x.t_s),
+        window,
+        whole_run: extremes(whole),
+        max_abs_roll_deg: e.max_abs_roll_deg,
+        max_abs_roll_rate_deg_s: e.max_abs_roll_rate_deg_s,
+        peak_yaw_rate_deg_s: e.peak_yaw_rate_deg_s,
         rms_yaw_rate_deg_s: deg(rms(&s.iter().map(|x| x.angular_velocity_body_rad_s[2]).collect::<Vec<_>>())),
-        peak_lateral_accel_m_s2: max_abs(s.iter().map(|x| x.acceleration_body_m_s2[1])),
-        max_abs_sideslip_deg: deg(max_abs(s.iter().map(|x| x.sideslip_rad))),
-        max_path_deviation_m: max_abs(t.path_error_m.iter().copied()),
+        peak_lateral_accel_m_s2: e.peak_lateral_accel_m_s2,
+        max_abs_sideslip_deg: e.max_abs_sideslip_deg,
+        max_path_deviation_m: max_abs(t.path_error_m.get(i0..i1).unwrap_or_default().iter().copied()),
         entry_speed_m_s: course
             .entry_x_m
-            .and_then(|x| s.iter().find(|st| st.position_m[0] >= x))
+            .and_then(|x| whole.iter().find(|st| st.position_m[0] >= x))
             .map(|st| st.velocity_body_m_s[0].hypot(st.velocity_body_m_s[1])),
         course_completed: course_completed(course, t),
         cone_hits,
@@ -239,6 +323,8 @@ impl Metrics {
     /// The scalar metrics as a JSON object (no PSD arrays).
     pub fn headline(&self) -> serde_json::Value {
         serde_json::json!({
+            "window": self.window,
+            "whole_run": self.whole_run,
             "max_abs_roll_deg": self.max_abs_roll_deg,
             "max_abs_roll_rate_deg_s": self.max_abs_roll_rate_deg_s,
             "peak_yaw_rate_deg_s": self.peak_yaw_rate_deg_s,
