@@ -1,4 +1,5 @@
-//! Speed of `ridelab verify` (issue target: the six runs in 10 s or less on the 2-core machine):
+//! Speed of `ridelab verify` (issue target: 10 s or less on the 2-core machine, with three road
+//! realisations of the rough-road manoeuvres since issue 9; the six runs of one realisation too):
 //! the ride test, the ISO 3888-1 lane change and the fishhook (whose delta_0.3g comes from an SIS
 //! run) with default and optimised curves; and writing their Rerun recording (target: no more
 //! than 20 % of the runs). Run with `cargo bench --bench verify`.
@@ -21,17 +22,32 @@ fn main() {
     let mut times: Vec<f64> = (0..3)
         .map(|_| {
             let t = Instant::now();
-            let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files).expect("runs");
+            let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files, 1).expect("runs");
             std::hint::black_box(c);
             t.elapsed().as_secs_f64()
         })
         .collect();
     times.sort_by(f64::total_cmp);
+    let mut with_roads: Vec<f64> = (0..3)
+        .map(|_| {
+            let t = Instant::now();
+            let n = ridelab::verification::procedure::compare::DEFAULT_REALISATIONS;
+            let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files, n).expect("runs");
+            std::hint::black_box(c);
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    with_roads.sort_by(f64::total_cmp);
+    println!(
+        "verify with {} road realisations of the two rough-road manoeuvres (14 runs plus four SIS runs, realisations in parallel): median {:.3} s of 3",
+        ridelab::verification::procedure::compare::DEFAULT_REALISATIONS,
+        with_roads[1]
+    );
     println!(
         "verify, six runs (plus four SIS runs for delta_0.3g: two fishhooks, each direction): median {:.3} s of 3",
         times[1]
     );
-    let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files).expect("runs");
+    let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files, 1).expect("runs");
     let dir = std::env::temp_dir().join("ridelab-bench-verify");
     let mut rec: Vec<f64> = (0..3)
         .map(|_| {

@@ -154,6 +154,43 @@ fn iso3888_1_headline_metrics_come_from_the_lane_change_not_the_stop() {
 }
 
 #[test]
+fn verify_runs_both_designs_on_the_same_road_realisations_and_flags_changes_within_scatter() {
+    use ridelab::foundation::characteristic::Scales;
+    use ridelab::foundation::curves::{AxleCurves, CurvesFile};
+    use ridelab::report::verify::scatter_rows;
+    use ridelab::verification::procedure::compare::compare;
+    let v = van();
+    let mut curves = CurvesFile { vehicle: "vehicles/van.toml".into(), ..Default::default() };
+    curves.front = Some(AxleCurves::new("quarter", &v.spec.front, Scales { spring: 0.83, damper: 0.6 }, 2.0, 1.84));
+    let files = [std::path::PathBuf::from("manoeuvres/ride.toml")];
+    let c = &compare(&v, &curves, &files, 3).unwrap()[0];
+    // Seeds 11, 12, 13 (the file's own first); the first realisation is the recorded run.
+    assert_eq!(c.seeds, vec![11, 12, 13]);
+    assert_eq!(c.realisations.len(), 3);
+    assert_eq!(c.realisations[0].0.body_accel_wk_rms_m_s2, c.default.metrics.body_accel_wk_rms_m_s2);
+    // The roads differ between realisations, so the metrics do.
+    assert_ne!(c.realisations[1].0.body_accel_wk_rms_m_s2, c.realisations[2].0.body_accel_wk_rms_m_s2);
+    // Common random numbers: both designs see the same road, so the paired difference is the
+    // same every time the comparison runs.
+    let again = &compare(&v, &curves, &files, 3).unwrap()[0];
+    for (a, b) in c.realisations.iter().zip(&again.realisations) {
+        assert_eq!(
+            a.1.body_accel_wk_rms_m_s2[4] - a.0.body_accel_wk_rms_m_s2[4],
+            b.1.body_accel_wk_rms_m_s2[4] - b.0.body_accel_wk_rms_m_s2[4]
+        );
+    }
+    // The flag by hand: the change of the means against the wider min-to-max range.
+    for r in scatter_rows(c) {
+        let scatter = (r.default_range[1] - r.default_range[0]).max(r.optimised_range[1] - r.optimised_range[0]);
+        let change = r.optimised_mean - r.default_mean;
+        assert_eq!(r.within_scatter, change != 0.0 && change.abs() <= scatter, "{}", r.label);
+    }
+    // Softer front curves: the seat's Wk a_w falls by more than the roads scatter it.
+    let seat = scatter_rows(c).into_iter().find(|r| r.label.contains("RMS seat")).unwrap();
+    assert!(seat.optimised_mean < seat.default_mean && !seat.within_scatter, "{seat:?}");
+}
+
+#[test]
 fn check_exits_non_zero_and_writes_junit_failures() {
     let dir = std::env::temp_dir().join(format!("ridelab-check-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -186,7 +223,7 @@ fn verify_compares_default_and_optimised_curves_and_writes_the_report() {
     let mut curves = CurvesFile { vehicle: "vehicles/van.toml".into(), ..Default::default() };
     curves.front = Some(AxleCurves::new("quarter", &v.spec.front, Scales { spring: 0.83, damper: 0.6 }, 2.0, 1.84));
     let files = [std::path::PathBuf::from("manoeuvres/ride.toml")];
-    let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files).unwrap();
+    let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files, 1).unwrap();
     assert_eq!(c.len(), 1);
     let (d, o) = (&c[0].default.metrics, &c[0].optimised.metrics);
     assert!(

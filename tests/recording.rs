@@ -421,7 +421,7 @@ fn verify_recording_has_a_blueprint_overlaying_default_and_optimised() {
     let mut curves = CurvesFile { vehicle: "vehicles/van.toml".into(), ..Default::default() };
     curves.front = Some(AxleCurves::new("quarter", &v.spec.front, Scales { spring: 0.83, damper: 0.6 }, 2.0, 1.84));
     let files = [PathBuf::from("manoeuvres/fishhook.toml"), PathBuf::from("manoeuvres/step-steer.toml")];
-    let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files).unwrap();
+    let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files, 1).unwrap();
     let d = scratch("verify-blueprint");
     ridelab::report::verify::write_recording(&d, &v, &curves, &c).unwrap();
     let rec = decode_all(&d.join("recording.rrd"));

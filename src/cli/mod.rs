@@ -69,15 +69,20 @@ pub fn print_json(value: &serde_json::Value) {
 /// Prints the headline comparison of each manoeuvre (`verify`, the end of `study`).
 pub fn print_comparisons(comparisons: &[Comparison]) {
     for c in comparisons {
-        let (d, o) = (&c.default.metrics, &c.optimised.metrics);
-        println!("{}:", c.name());
-        println!("  max |roll|        {:8.3} -> {:8.3} deg", d.max_abs_roll_deg, o.max_abs_roll_deg);
-        println!("  max |roll rate|   {:8.3} -> {:8.3} deg/s", d.max_abs_roll_rate_deg_s, o.max_abs_roll_rate_deg_s);
-        println!("  peak yaw rate     {:8.3} -> {:8.3} deg/s", d.peak_yaw_rate_deg_s, o.peak_yaw_rate_deg_s);
-        println!(
-            "  seat a_w (Wk)     {:8.3} -> {:8.3} m/s^2",
-            d.body_accel_wk_rms_m_s2[4], o.body_accel_wk_rms_m_s2[4]
-        );
-        println!("  cone hits         {:8} -> {:8}", d.cone_hits.len(), o.cone_hits.len());
+        let n = c.realisations.len();
+        let over = if n > 1 { format!(" (means over {n} road realisations)") } else { String::new() };
+        println!("{}{over}:", c.name());
+        let rows = ridelab::report::verify::scatter_rows(c);
+        for (label, unit, key) in [
+            ("max |roll|", "deg", "max |roll| (deg)"),
+            ("max |roll rate|", "deg/s", "max |roll rate| (deg/s)"),
+            ("peak yaw rate", "deg/s", "peak yaw rate (deg/s)"),
+            ("seat a_w (Wk)", "m/s^2", "Wk-weighted body acceleration RMS seat (m/s^2)"),
+            ("cone hits", "", "cone hits"),
+        ] {
+            let Some(r) = rows.iter().find(|r| r.label == key) else { continue };
+            let flag = if r.within_scatter { "  within scatter" } else { "" };
+            println!("  {label:<17} {:8.3} -> {:8.3} {unit}{flag}", r.default_mean, r.optimised_mean);
+        }
     }
 }

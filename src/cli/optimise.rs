@@ -196,6 +196,9 @@ pub struct StudyArgs {
     /// Grid points per axis of the cross-check maps (2 to 201).
     #[arg(long, default_value_t = 41)]
     n: usize,
+    /// Road realisations of each rough-road verification manoeuvre (1 to 20).
+    #[arg(long, default_value_t = ridelab::verification::procedure::compare::DEFAULT_REALISATIONS)]
+    realisations: usize,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -312,7 +315,8 @@ pub fn run_grid(a: GridArgs) -> Result<()> {
 
 pub fn run_study(a: StudyArgs) -> Result<()> {
     let problems = [a.problem.problem(Model::Quarter, None)?, a.problem.problem(Model::Half, None)?];
-    let r = ridelab::pipeline::study::study(&a.problem.vehicle, problems, a.n, &a.out, &progress(a.json))?;
+    let r =
+        ridelab::pipeline::study::study(&a.problem.vehicle, problems, a.n, a.realisations, &a.out, &progress(a.json))?;
     if a.json {
         super::print_json(&r.summary);
         return Ok(());

@@ -18,10 +18,13 @@ pub struct Args {
     /// Manoeuvres to run [default: the ride test, the ISO 3888-1 lane change and the fishhook].
     #[arg(long, num_args = 1..)]
     manoeuvres: Vec<PathBuf>,
+    /// Road realisations of each rough-road manoeuvre (1 to 20): seeds seed, seed + 1, ...
+    #[arg(long, default_value_t = ridelab::verification::procedure::compare::DEFAULT_REALISATIONS)]
+    realisations: usize,
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let comparisons = ridelab::pipeline::verify::verify(&a.vehicle, &a.curves, &a.manoeuvres, &a.out)?;
+    let comparisons = ridelab::pipeline::verify::verify(&a.vehicle, &a.curves, &a.manoeuvres, a.realisations, &a.out)?;
     super::print_comparisons(&comparisons);
     println!("wrote {}", a.out.join("report.md").display());
     Ok(())

@@ -23,11 +23,13 @@ pub struct StudyReport {
 }
 
 /// Runs the study of the vehicle file `vehicle_path` on `problems` (quarter car, half car) with
-/// `n` x `n` grids, writing everything into `out` (staged: complete or not at all).
+/// `n` x `n` grids and verification on `realisations` road realisations, writing everything into
+/// `out` (staged: complete or not at all).
 pub fn study(
     vehicle_path: &Path,
     problems: [Problem; 2],
     n: usize,
+    realisations: usize,
     out: &Path,
     progress: &Progress,
 ) -> Result<StudyReport> {
@@ -42,7 +44,7 @@ pub fn study(
     }
     let curves_path = out.join("optimised.toml");
     let comparisons = if vehicle.spec.full_vehicle.is_some() {
-        let comparisons = compare(&vehicle, &study.curves, &default_manoeuvres())?;
+        let comparisons = compare(&vehicle, &study.curves, &default_manoeuvres(), realisations)?;
         crate::report::verify::write_all(
             &dir.join("verify"),
             (vehicle_path, &vehicle),
@@ -53,7 +55,12 @@ pub fn study(
         for c in &comparisons {
             v.insert(
                 c.manoeuvre.file.display().to_string(),
-                serde_json::json!({ "default": c.default.metrics.headline(), "optimised": c.optimised.metrics.headline() }),
+                serde_json::json!({
+                    "default": c.default.metrics.headline(),
+                    "optimised": c.optimised.metrics.headline(),
+                    "seeds": c.seeds,
+                    "realisations": crate::report::verify::scatter_rows(c),
+                }),
             );
         }
         summary.insert("verification".to_string(), serde_json::Value::Object(v));

@@ -7,13 +7,19 @@ use crate::verification::procedure::compare::{Comparison, compare, default_manoe
 use std::path::{Path, PathBuf};
 
 /// Runs `manoeuvres` (the seed's three when empty) with the vehicle file's default curves and
-/// with `curves_path` applied; writes `report.md`, its figures and `recording.rrd` into `out`.
-pub fn verify(vehicle_path: &Path, curves_path: &Path, manoeuvres: &[PathBuf], out: &Path) -> Result<Vec<Comparison>> {
+/// with `curves_path` applied, on `realisations` road realisations; writes `report.md`, its figures and `recording.rrd` into `out`.
+pub fn verify(
+    vehicle_path: &Path,
+    curves_path: &Path,
+    manoeuvres: &[PathBuf],
+    realisations: usize,
+    out: &Path,
+) -> Result<Vec<Comparison>> {
     let vehicle = Vehicle::load(vehicle_path)?;
     let curves = CurvesFile::load(curves_path)?;
     curves.check_against(curves_path, &vehicle)?;
     let manoeuvres = if manoeuvres.is_empty() { default_manoeuvres() } else { manoeuvres.to_vec() };
-    let comparisons = compare(&vehicle, &curves, &manoeuvres)?;
+    let comparisons = compare(&vehicle, &curves, &manoeuvres, realisations)?;
     let staged = crate::foundation::io::StagedDir::new(out)?;
     crate::report::verify::write_all(staged.path(), (vehicle_path, &vehicle), (curves_path, &curves), &comparisons)?;
     staged.commit()?;

@@ -45,6 +45,52 @@ fn rows(m: &Metrics) -> Vec<(String, f64)> {
     r
 }
 
+/// One metric of a comparison over its realisations.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ScatterRow {
+    /// The metric, as the report labels it.
+    pub label: String,
+    /// Mean with the default curves.
+    pub default_mean: f64,
+    /// Mean with the optimised curves.
+    pub optimised_mean: f64,
+    /// Smallest and largest value with the default curves.
+    pub default_range: [f64; 2],
+    /// Smallest and largest value with the optimised curves.
+    pub optimised_range: [f64; 2],
+    /// The means differ, by no more than the wider of the two ranges (with more than one
+    /// realisation): a change that cannot be told from road noise.
+    pub within_scatter: bool,
+}
+
+/// Every report row of `c` over its realisations.
+pub fn scatter_rows(c: &Comparison) -> Vec<ScatterRow> {
+    let per: Vec<(Vec<(String, f64)>, Vec<(String, f64)>)> =
+        c.realisations.iter().map(|(d, o)| (rows(d), rows(o))).collect();
+    let n = per.len();
+    let stats = |v: &[f64]| {
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(*x), hi.max(*x)));
+        (mean, [lo, hi])
+    };
+    (0..per[0].0.len())
+        .map(|k| {
+            let d: Vec<f64> = per.iter().map(|(d, _)| d[k].1).collect();
+            let o: Vec<f64> = per.iter().map(|(_, o)| o[k].1).collect();
+            let ((dm, dr), (om, or)) = (stats(&d), stats(&o));
+            let scatter = (dr[1] - dr[0]).max(or[1] - or[0]);
+            ScatterRow {
+                label: per[0].0[k].0.clone(),
+                default_mean: dm,
+                optimised_mean: om,
+                default_range: dr,
+                optimised_range: or,
+                within_scatter: n > 1 && om != dm && (om - dm).abs() <= scatter,
+            }
+        })
+        .collect()
+}
+
 /// Writes `recording.rrd` with every comparison: entity trees `default/<manoeuvre>/...` and
 /// `optimised/<manoeuvre>/...`, so the two overlay in the viewer; its default blueprint has a tab
 /// per manoeuvre overlaying both runs.
@@ -82,10 +128,33 @@ pub fn write_report(dir: &Path, vehicle: &Path, curves: &Path, comparisons: &[Co
             "Over the {}: t = {:.2} to {:.2} s (default), {:.2} to {:.2} s (optimised); cone hits and two-wheel lift over the whole run, whose extremes (approach and stop included) are the rows `whole run`. Sideslip only above 5 m/s.\n",
             wd.what, wd.from_s, wd.to_s, wo.from_s, wo.to_s
         );
-        md.push_str("| metric | default | optimised | change |\n|---|---|---|---|\n");
-        for ((label, a), (_, b)) in rows(&c.default.metrics).into_iter().zip(rows(&c.optimised.metrics)) {
+        let n = c.realisations.len();
+        if n > 1 {
+            let _ = writeln!(
+                md,
+                "Means over {n} realisations of the rough section (seeds {:?}), both designs on the same roads; the ranges are min to max over them. A change no larger than the wider of the two ranges is marked *within scatter*: it cannot be told from road noise.\n",
+                c.seeds
+            );
+            md.push_str("| metric | default | optimised | change | default range | optimised range | |\n|---|---|---|---|---|---|---|\n");
+        } else {
+            md.push_str("| metric | default | optimised | change |\n|---|---|---|---|\n");
+        }
+        for row in scatter_rows(c) {
+            let (a, b) = (row.default_mean, row.optimised_mean);
             let change = if a.abs() > 1e-12 { format!("{:+.1} %", 100.0 * (b - a) / a.abs()) } else { "-".into() };
-            let _ = writeln!(md, "| {} | {a:.4} | {b:.4} | {change} |", label.replace('|', "\\|"));
+            let label = row.label.replace('|', "\\|");
+            if n > 1 {
+                let range = |r: [f64; 2]| format!("{:.4} to {:.4}", r[0], r[1]);
+                let flag = if row.within_scatter { "within scatter" } else { "" };
+                let _ = writeln!(
+                    md,
+                    "| {label} | {a:.4} | {b:.4} | {change} | {} | {} | {flag} |",
+                    range(row.default_range),
+                    range(row.optimised_range)
+                );
+            } else {
+                let _ = writeln!(md, "| {label} | {a:.4} | {b:.4} | {change} |");
+            }
         }
         let time = |t: &Telemetry| -> Vec<f64> { t.states.iter().map(|s| s.t_s).collect() };
         let (t0, t1) = (time(&c.default.run.telemetry), time(&c.optimised.run.telemetry));
