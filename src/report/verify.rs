@@ -65,8 +65,8 @@ pub struct ScatterRow {
 
 /// Every report row of `c` over its realisations.
 pub fn scatter_rows(c: &Comparison) -> Vec<ScatterRow> {
-    let per: Vec<(Vec<(String, f64)>, Vec<(String, f64)>)> =
-        c.realisations.iter().map(|(d, o)| (rows(d), rows(o))).collect();
+    type Rows = Vec<(String, f64)>;
+    let per: Vec<(Rows, Rows)> = c.realisations.iter().map(|(d, o)| (rows(d), rows(o))).collect();
     let n = per.len();
     let stats = |v: &[f64]| {
         let mean = v.iter().sum::<f64>() / v.len() as f64;
