@@ -64,7 +64,14 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, axes: A
         macro_rules! draw {
             ($chart:expr) => {{
                 let mut chart = $chart.map_err(|e| plot_error(path, e))?;
-                chart.configure_mesh().x_desc(x_label).y_desc(y_label).draw().map_err(|e| plot_error(path, e))?;
+                chart
+                    .configure_mesh()
+                    .x_desc(x_label)
+                    .y_desc(y_label)
+                    .x_label_formatter(&|v| tick_label(*v))
+                    .y_label_formatter(&|v| tick_label(*v))
+                    .draw()
+                    .map_err(|e| plot_error(path, e))?;
                 for (k, s) in series.iter().enumerate() {
                     let colour = PALETTE[k % PALETTE.len()];
                     let pts: Vec<(f64, f64)> =
@@ -95,6 +102,38 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, axes: A
         root.present().map_err(|e| plot_error(path, e))?;
     }
     crate::foundation::io::write_text(path, &svg)
+}
+
+/// The band the PSD figures show (Hz): the body modes at 1-2 Hz to the wheel hop near 10 Hz and
+/// the ISO 2631-1 range, without the empty decades up to the 500 Hz Nyquist frequency.
+pub const PSD_BAND_HZ: (f64, f64) = (0.5, 50.0);
+
+/// The part of a spectrum `(frequency, density)` inside `PSD_BAND_HZ`.
+pub fn psd_band<'a>(frequency: &'a [f64], density: &'a [f64]) -> (&'a [f64], &'a [f64]) {
+    let lo = frequency.iter().position(|f| *f >= PSD_BAND_HZ.0).unwrap_or(frequency.len());
+    let hi = frequency.iter().rposition(|f| *f <= PSD_BAND_HZ.1).map_or(lo, |i| (i + 1).max(lo));
+    (&frequency[lo..hi], &density[lo..hi.min(density.len())])
+}
+
+/// An axis tick as a reader writes it: a decade as `1e-5`, `0.01`, `1`, `100`, anything else with
+/// at most four significant digits (the float arithmetic of a log axis gives 9.999999999999999e-6).
+pub fn tick_label(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let e = v.abs().log10().round();
+    let decade = 10f64.powf(e);
+    if (v.abs() / decade - 1.0).abs() < 1e-9 {
+        let sign = if v < 0.0 { "-" } else { "" };
+        return match e as i32 {
+            e @ -3..=-1 => format!("{sign}{:.*}", (-e) as usize, decade),
+            0..=4 => format!("{sign}{}", decade as i64),
+            e => format!("{sign}1e{e}"),
+        };
+    }
+    let digits = format!("{:.4}", v);
+    let trimmed = digits.trim_end_matches('0').trim_end_matches('.');
+    if v.abs() >= 1e-3 && v.abs() < 1e5 { trimmed.to_string() } else { format!("{v:.3e}") }
 }
 
 /// Buckets a plotted line is reduced to: a few per pixel column of the 900 px figure.
@@ -216,7 +255,22 @@ pub fn heat_map(
 
 #[cfg(test)]
 mod tests {
-    use super::envelope;
+    use super::{envelope, tick_label};
+
+    #[test]
+    fn ticks_read_as_a_person_writes_them() {
+        // A log axis's ticks come out of 10^k in floating point: 9.999999999999999e-6 is 1e-5.
+        assert_eq!(tick_label(9.999999999999999e-6), "1e-5");
+        assert_eq!(tick_label(1e-8), "1e-8");
+        assert_eq!(tick_label(0.01), "0.01");
+        assert_eq!(tick_label(0.1), "0.1");
+        assert_eq!(tick_label(1.0), "1");
+        assert_eq!(tick_label(100.0), "100");
+        assert_eq!(tick_label(1e6), "1e6");
+        assert_eq!(tick_label(2.5), "2.5");
+        assert_eq!(tick_label(-40.0), "-40");
+        assert_eq!(tick_label(0.0), "0");
+    }
 
     #[test]
     fn envelope_keeps_short_lines_and_the_peaks_of_long_ones() {

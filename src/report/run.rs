@@ -5,7 +5,7 @@
 use crate::foundation::error::{Error, Result};
 use crate::foundation::io::write_text;
 use crate::foundation::vehicle::Vehicle;
-use crate::report::plot::{Axes, Series, line_plot};
+use crate::report::plot::{Axes, Series, line_plot, psd_band};
 use crate::report::recording::{Overlay, Recording, SCENE_EVERY, run_blueprint};
 use crate::verification::manoeuvre::{Course, Manoeuvre, Plan, Telemetry};
 use crate::verification::metrics::{Metrics, Verdict};
@@ -121,7 +121,10 @@ pub fn write_figures(dir: &Path, course: &Course, t: &Telemetry, m: &Metrics) ->
         let series: Vec<Series> = spectra
             .iter()
             .zip(CORNERS)
-            .map(|(p, c)| Series { label: c, x: &p.frequency[1..], y: &p.density[1..] })
+            .map(|(p, c)| {
+                let (x, y) = psd_band(&p.frequency, &p.density);
+                Series { label: c, x, y }
+            })
             .collect();
         line_plot(&dir.join(file), title, "frequency (Hz)", "PSD ((m/s^2)^2/Hz)", Axes::LogLog, &series)?;
     }

@@ -6,7 +6,7 @@ use crate::foundation::curves::CurvesFile;
 use crate::foundation::error::Result;
 use crate::foundation::io::write_text;
 use crate::foundation::vehicle::Vehicle;
-use crate::report::plot::{Axes, Series, line_plot};
+use crate::report::plot::{Axes, Series, line_plot, psd_band};
 use crate::report::recording::{Overlay, Recording, SCENE_EVERY, run_blueprint};
 use crate::verification::manoeuvre::Telemetry;
 use crate::verification::metrics::Metrics;
@@ -198,8 +198,16 @@ pub fn write_report(dir: &Path, vehicle: &Path, curves: &Path, comparisons: &[Co
                     "PSD ((m/s^2)^2/Hz)",
                     Axes::LogLog,
                     &[
-                        Series { label: "default", x: &d[k].frequency[1..], y: &d[k].density[1..] },
-                        Series { label: "optimised", x: &o[k].frequency[1..], y: &o[k].density[1..] },
+                        Series {
+                            label: "default",
+                            x: psd_band(&d[k].frequency, &d[k].density).0,
+                            y: psd_band(&d[k].frequency, &d[k].density).1,
+                        },
+                        Series {
+                            label: "optimised",
+                            x: psd_band(&o[k].frequency, &o[k].density).0,
+                            y: psd_band(&o[k].frequency, &o[k].density).1,
+                        },
                     ],
                 )?;
                 let _ = writeln!(md, "\n![{corner} {kind} PSD]({name})");
