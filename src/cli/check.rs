@@ -3,7 +3,7 @@
 use ridelab::Result;
 use ridelab::foundation::error::Error;
 use ridelab::report::check::{Row, rows};
-use ridelab::verification::procedure::Outcome;
+use ridelab::verification::procedure::{FileOutcome, Outcome};
 use std::path::PathBuf;
 
 /// Arguments of `ridelab check`.
@@ -25,12 +25,12 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<()> {
     let results = ridelab::pipeline::check::check(&a.manoeuvres, &a.vehicle, a.curves.as_deref(), a.junit.as_deref())?;
-    let rows: Vec<Vec<Row>> = results.iter().map(|(_, o, _)| rows(o)).collect();
+    let rows: Vec<Vec<Row>> = results.iter().map(|r| rows(&r.outcome)).collect();
     let width = rows.iter().flatten().map(|r| r.verdict.criterion.len()).max().unwrap_or(0).max(28);
     println!("{:<34} {:<width$} {:>12} {:>12}  result", "manoeuvre", "criterion", "value", "limit");
     let mut failures = 0;
     let mut total = 0;
-    for ((file, outcome, _), file_rows) in results.iter().zip(rows) {
+    for (FileOutcome { file, outcome, .. }, file_rows) in results.iter().zip(rows) {
         for Row { verdict: v, counts } in file_rows {
             if counts {
                 total += 1;

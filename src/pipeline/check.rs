@@ -4,11 +4,8 @@
 use crate::foundation::error::Result;
 use crate::report::check::write_junit;
 use crate::verification::manoeuvre::Manoeuvre;
-use crate::verification::procedure::{Discard, Outcome, execute};
+use crate::verification::procedure::{Discard, FileOutcome, execute};
 use std::path::{Path, PathBuf};
-
-/// One file's outcome: its name, what its plan gave and the wall time (s).
-pub type FileOutcome = (String, Outcome, f64);
 
 /// Runs every manoeuvre file with the vehicle file `vehicle` (and `curves` applied when given),
 /// keeping no outputs; writes the JUnit report to `junit` when given.
@@ -24,7 +21,11 @@ pub fn check(
         let started = std::time::Instant::now();
         let m = Manoeuvre::load(file)?;
         let outcome = execute(&m, &vehicle, &mut Discard)?;
-        results.push((file.display().to_string(), outcome, started.elapsed().as_secs_f64()));
+        results.push(FileOutcome {
+            file: file.display().to_string(),
+            outcome,
+            wall_s: started.elapsed().as_secs_f64(),
+        });
     }
     if let Some(path) = junit {
         write_junit(path, &results)?;

@@ -4,7 +4,7 @@
 use crate::foundation::error::Result;
 use crate::foundation::io::write_text;
 use crate::verification::metrics::Verdict;
-use crate::verification::procedure::{Outcome, SpeedRun};
+use crate::verification::procedure::{FileOutcome, Outcome, SpeedRun};
 use std::path::Path;
 
 /// A row of the table: a verdict, and whether it counts towards the file's verdict. A search's
@@ -128,10 +128,10 @@ fn xml_escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-/// Writes the JUnit XML report of `suites` (file name, outcome, wall time in s) to `path`.
-pub fn write_junit(path: &Path, suites: &[(String, Outcome, f64)]) -> Result<()> {
+/// Writes the JUnit XML report of `suites`, a testsuite per manoeuvre file, to `path`.
+pub fn write_junit(path: &Path, suites: &[FileOutcome]) -> Result<()> {
     let suites: Vec<(&str, Vec<TestCase>, f64)> =
-        suites.iter().map(|(file, outcome, wall)| (file.as_str(), test_cases(outcome), *wall)).collect();
+        suites.iter().map(|s| (s.file.as_str(), test_cases(&s.outcome), s.wall_s)).collect();
     let count = |f: fn(&TestCase) -> bool| suites.iter().flat_map(|(_, c, _)| c).filter(|c| f(c)).count();
     let mut x = format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"{}\" failures=\"{}\" skipped=\"{}\">\n",

@@ -96,6 +96,17 @@ impl Outcome {
     }
 }
 
+/// What one manoeuvre file gave `ridelab check`: the file, its plan's outcome, the wall time.
+#[derive(Debug, Clone)]
+pub struct FileOutcome {
+    /// The manoeuvre file as given.
+    pub file: String,
+    /// What its plan gave.
+    pub outcome: Outcome,
+    /// Wall time of its runs (s).
+    pub wall_s: f64,
+}
+
 /// Runs manoeuvre `m`'s plan with `vehicle`, handing every run to `sink`.
 pub fn execute(m: &Manoeuvre, vehicle: &Vehicle, sink: &mut dyn RunSink) -> Result<Outcome> {
     match &m.plan {
