@@ -192,3 +192,20 @@ fn bad_full_vehicle_input_gives_clear_errors() {
     std::fs::write(&p, cut).unwrap();
     inspect_fails_with(&p, &["lumped.toml", "full_vehicle", "missing"]);
 }
+
+#[test]
+fn the_friction_guard_limit_is_twice_mu_g_and_hard_braking_stays_under_mu_g() {
+    // Coulomb's bound: no horizontal acceleration beyond mu_peak g can come from the tyres (drag
+    // adds a little at 20 m/s). Full braking from 20 m/s on a flat road must stay under it, and
+    // so far under the guard's limit of 2 mu_peak g (mu_peak = PDX1 = 1.1739 for the van's tyre).
+    let v = van();
+    let start = StartPose { x_m: 5.0, y_m: 0.0, yaw_rad: 0.0, speed_m_s: 20.0 };
+    let mut sim = Simulation::new(&v, RoadSurface::flat(400.0, 10.0), start, SimOptions::default()).unwrap();
+    for _ in 0..5000 {
+        sim.step(&Inputs { handwheel_rad: 0.0, drive: 0.0, brake: 1.0 }).unwrap();
+    }
+    let [peak, limit] = sim.friction_guard_m_s2();
+    let mu_g = 1.1739 * GRAVITY_M_S2;
+    assert!((limit - 2.0 * mu_g).abs() < 1e-9, "limit {limit}");
+    assert!(peak > 0.5 * GRAVITY_M_S2 && peak <= 1.05 * mu_g, "filtered braking deceleration {peak} m/s^2");
+}

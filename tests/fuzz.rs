@@ -76,6 +76,15 @@ fn numbers(text: &str) -> Vec<(usize, usize)> {
     out
 }
 
+/// The char boundary at or before byte fraction `f` of `text`.
+fn boundary(text: &str, f: f64) -> usize {
+    let mut k = (text.len() as f64 * f) as usize;
+    while !text.is_char_boundary(k) {
+        k -= 1;
+    }
+    k
+}
+
 /// `text` with `m` applied (bytes that are no longer UTF-8 are replaced).
 fn mutate(text: &str, m: &Mutation) -> String {
     let lines: Vec<&str> = text.lines().collect();
@@ -100,18 +109,9 @@ fn mutate(text: &str, m: &Mutation) -> String {
             }
             out.join("\n")
         }
-        Mutation::Truncate(f) => {
-            let mut k = (text.len() as f64 * f) as usize;
-            while !text.is_char_boundary(k) {
-                k -= 1;
-            }
-            text[..k].to_string()
-        }
+        Mutation::Truncate(f) => text[..boundary(text, *f)].to_string(),
         Mutation::Splice(f, bytes) => {
-            let mut k = (text.len() as f64 * f) as usize;
-            while !text.is_char_boundary(k) {
-                k -= 1;
-            }
+            let k = boundary(text, *f);
             let mut b = text.as_bytes()[..k].to_vec();
             b.extend_from_slice(bytes);
             b.extend_from_slice(&text.as_bytes()[k..]);

@@ -484,3 +484,19 @@ fn no_nan_for_extreme_finite_inputs() {
         }
     }
 }
+
+#[test]
+fn peak_friction_is_the_peak_of_the_pure_slip_forces_at_the_nominal_load() {
+    // Pacejka's D factor: at F_z0 and zero camber the Magic Formula peaks at D = mu F_z (the sine
+    // reaches 1), mu = PDX1 LMUX longitudinally and PDY1 LMUY laterally. The friction guard's
+    // mu_peak is the larger; a scan of the pure-slip forces must find it (to the vertical shift).
+    for (name, tyre) in sets() {
+        let fz = tyre.fz0_n;
+        let fx = (-1000..=1000).map(|i| tyre.pure_longitudinal_n(i as f64 * 1e-3, fz, 0.0).abs()).fold(0.0, f64::max);
+        let fy = (-1000..=1000).map(|i| tyre.pure_lateral_n(i as f64 * 1e-3, fz, 0.0).abs()).fold(0.0, f64::max);
+        let scanned = fx.max(fy) / fz;
+        let mu = tyre.peak_friction();
+        assert!((scanned - mu).abs() < 0.03 * mu, "{name}: scanned peak {scanned} vs mu_peak {mu}");
+    }
+    assert_eq!(MagicFormula::commonroad().peak_friction(), 1.1739, "PDX1 of the CommonRoad set");
+}

@@ -62,11 +62,6 @@ impl StagedDir {
         &self.staging
     }
 
-    /// Where the result will be.
-    pub fn target(&self) -> &Path {
-        &self.target
-    }
-
     /// Moves the staged result into the target.
     pub fn commit(mut self) -> Result<()> {
         std::fs::create_dir_all(&self.target).map_err(|e| Error::write(&self.target, e))?;

@@ -191,24 +191,15 @@ pub fn write_report(dir: &Path, vehicle: &Path, curves: &Path, comparisons: &[Co
         ] {
             for (k, corner) in CORNERS.iter().enumerate() {
                 let name = format!("{stem}_psd_{kind}_{}.svg", corner.to_lowercase());
+                let ((dx, dy), (ox, oy)) =
+                    (psd_band(&d[k].frequency, &d[k].density), psd_band(&o[k].frequency, &o[k].density));
                 line_plot(
                     &dir.join(&name),
                     &format!("{corner} {kind} vertical acceleration PSD: {}", c.name()),
                     "frequency (Hz)",
                     "PSD ((m/s^2)^2/Hz)",
                     Axes::LogLog,
-                    &[
-                        Series {
-                            label: "default",
-                            x: psd_band(&d[k].frequency, &d[k].density).0,
-                            y: psd_band(&d[k].frequency, &d[k].density).1,
-                        },
-                        Series {
-                            label: "optimised",
-                            x: psd_band(&o[k].frequency, &o[k].density).0,
-                            y: psd_band(&o[k].frequency, &o[k].density).1,
-                        },
-                    ],
+                    &[Series { label: "default", x: dx, y: dy }, Series { label: "optimised", x: ox, y: oy }],
                 )?;
                 let _ = writeln!(md, "\n![{corner} {kind} PSD]({name})");
             }

@@ -117,6 +117,13 @@ pub struct Course {
     pub window_x_m: Option<(f64, f64)>,
 }
 
+/// A lane-change course on `path` with `cones`, entered at `x0` (m) and `length_m` long to the
+/// end of its exit lane: that span is its test section.
+fn lane_change(path: Path, cones: Vec<Cone>, x0: f64, length_m: f64) -> Course {
+    let end = x0 + length_m;
+    Course { path, cones, start_m: START_M, entry_x_m: Some(x0), end_x_m: Some(end), window_x_m: Some((x0, end)) }
+}
+
 /// Spacing of the reference path's samples (m).
 const PATH_DX_M: f64 = 0.25;
 
@@ -146,29 +153,13 @@ impl ManoeuvreSpec {
                     window_x_m: None,
                 })
             }
-            CourseSpec::Iso3888_2 { entry_x_m } => {
-                let (cones, y) = self.iso3888_2(file, width_m, entry_x_m, n)?;
-                let (end_x_m, window_x_m) = (Some(entry_x_m + 61.0), Some((entry_x_m, entry_x_m + 61.0)));
-                Ok(Course {
-                    path: lateral(y),
-                    cones,
-                    start_m: START_M,
-                    entry_x_m: Some(entry_x_m),
-                    end_x_m,
-                    window_x_m,
-                })
+            CourseSpec::Iso3888_2 { entry_x_m: x0 } => {
+                let (cones, y) = self.iso3888_2(file, width_m, x0, n)?;
+                Ok(lane_change(lateral(y), cones, x0, 61.0))
             }
-            CourseSpec::Iso3888_1 { entry_x_m } => {
-                let (cones, y) = self.iso3888_1(file, width_m, entry_x_m, n)?;
-                let (end_x_m, window_x_m) = (Some(entry_x_m + 110.0), Some((entry_x_m, entry_x_m + 110.0)));
-                Ok(Course {
-                    path: lateral(y),
-                    cones,
-                    start_m: START_M,
-                    entry_x_m: Some(entry_x_m),
-                    end_x_m,
-                    window_x_m,
-                })
+            CourseSpec::Iso3888_1 { entry_x_m: x0 } => {
+                let (cones, y) = self.iso3888_1(file, width_m, x0, n)?;
+                Ok(lane_change(lateral(y), cones, x0, 110.0))
             }
         }
     }

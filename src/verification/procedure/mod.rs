@@ -52,11 +52,6 @@ impl RunResult {
         let verdicts = verdicts(&m.spec.criteria, &metrics);
         RunResult { run, metrics, verdicts }
     }
-
-    /// Every criterion passed.
-    pub fn pass(&self) -> bool {
-        self.verdicts.iter().all(|v| v.pass)
-    }
 }
 
 /// Where the runs of a plan go as they finish: files, a recording, nowhere.
@@ -83,17 +78,6 @@ pub enum Outcome {
     Series(SeriesResult),
     /// The entry-speed search.
     Search(SpeedSearchResult),
-}
-
-impl Outcome {
-    /// The file's verdict.
-    pub fn pass(&self) -> bool {
-        match self {
-            Outcome::Single(r) => r.pass(),
-            Outcome::Series(s) => s.pass,
-            Outcome::Search(s) => s.pass,
-        }
-    }
 }
 
 /// What one manoeuvre file gave `ridelab check`: the file, its plan's outcome, the wall time.

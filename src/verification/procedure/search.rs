@@ -9,12 +9,6 @@ use crate::verification::manoeuvre::{Ending, Manoeuvre, Plan, Run, RunSetup, Sea
 use crate::verification::metrics::{ConeHit, Metrics, Verdict};
 use serde::Serialize;
 
-/// One run of `m`'s search at `speed`.
-pub fn run_speed(m: &Manoeuvre, vehicle: &Vehicle, speed: &SearchSpeed) -> Result<Run> {
-    let (robot, amplitude_multiple) = super::steering(m, vehicle)?;
-    closed_loop(m, &RunSetup { target_kmh: speed.entry_kmh, robot, amplitude_multiple }, vehicle)
-}
-
 /// How an entry-speed search went: the speeds planned, how many were run, and the first that
 /// failed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -38,9 +32,12 @@ pub fn run_speed_search(
     let Plan::Search(search) = &m.plan else {
         return Err(Error::input(&m.file, "speed.search", "missing: not an entry-speed search"));
     };
+    // The open-loop steering, if any, is the same at every speed: its SIS runs are made once.
+    let (robot, amplitude_multiple) = super::steering(m, vehicle)?;
     let mut outcome = SearchOutcome { planned: search.speeds(), runs: 0, first_failure: None };
     for speed in outcome.planned.clone() {
-        let run = run_speed(m, vehicle, &speed)?;
+        let setup = RunSetup { target_kmh: speed.entry_kmh, robot, amplitude_multiple };
+        let run = closed_loop(m, &setup, vehicle)?;
         outcome.runs += 1;
         if !judge(&speed, run)? && outcome.first_failure.is_none() {
             outcome.first_failure = Some(speed);
