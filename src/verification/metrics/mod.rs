@@ -170,7 +170,7 @@ fn psds_in_hz<S: serde::Serializer>(psds: &[Psd], s: S) -> Result<S::Ok, S::Erro
 /// The test section of a run in time: the samples `from..to` and what they are.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MeasurementWindow {
-    /// What the window is: `test section`, `from the steer start`, `whole run`.
+    /// What the window is: `test section`, `run from the steer start`, `whole run`.
     pub what: &'static str,
     /// First sample's time (s).
     pub from_s: f64,
@@ -215,7 +215,7 @@ pub fn measurement_window(course: &Course, t: &Telemetry) -> MeasurementWindow {
         let to = s[from..].iter().position(|x| x.position_m[0] > b).map_or(s.len(), |i| from + i);
         ("test section", from, to)
     } else if let Some((start, _)) = t.steer_window_s {
-        ("from the steer start", s.iter().position(|x| x.t_s >= start).unwrap_or(s.len()), s.len())
+        ("run from the steer start", s.iter().position(|x| x.t_s >= start).unwrap_or(s.len()), s.len())
     } else {
         ("whole run", 0, s.len())
     };
