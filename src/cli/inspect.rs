@@ -13,19 +13,39 @@ pub struct Args {
     /// Optimised curves to apply (`optimised.toml`).
     #[arg(long)]
     curves: Option<PathBuf>,
+    /// Load case of the vehicle file (`[[load_case]]` name) [default: the vehicle as written].
+    #[arg(long, value_name = "NAME")]
+    load_case: Option<String>,
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let vehicle = ridelab::pipeline::vehicle_with_curves(&a.vehicle, a.curves.as_deref())?;
+    let vehicle = ridelab::pipeline::loaded_vehicle(&a.vehicle, a.load_case.as_deref(), a.curves.as_deref())?;
     let r = ridelab::verification::inspect::inspect(&vehicle)?;
     if a.json {
         super::print_json(&serde_json::to_value(&r).expect("inspection serialises"));
         return Ok(());
     }
     println!("{}", r.vehicle);
+    if let Some(l) = &r.load_case {
+        let mm = |x: [f64; 2]| format!("front {:.1} mm, rear {:.1} mm", 1e3 * x[0], 1e3 * x[1]);
+        println!(
+            "load case \"{}\": payload {:.1} kg, total {:.1} kg, axle loads front {:.1} kg, rear {:.1} kg",
+            l.name, l.payload_kg, l.total_mass_kg, l.axle_loads_kg[0], l.axle_loads_kg[1]
+        );
+        println!(
+            "  static spring compression {} (as written: {})",
+            mm(l.static_compression_m),
+            mm(l.reference_static_compression_m)
+        );
+        println!(
+            "  travel to bump stop       {} (as written: {})",
+            mm(l.travel_to_bump_m),
+            mm(l.reference_travel_to_bump_m)
+        );
+    }
     println!("static wheel loads (N)      {}", CORNERS.join("       "));
     let row = |x: &[f64; 4]| x.iter().map(|v| format!("{v:8.1}")).collect::<Vec<_>>().join(" ");
     println!("  statics                   {}", row(&r.wheel_loads_statics_n));

@@ -19,6 +19,9 @@ pub struct Args {
     /// Optimised curves to apply (`optimised.toml`).
     #[arg(long)]
     curves: Option<PathBuf>,
+    /// Load case of the vehicle file (`[[load_case]]` name) [default: the vehicle as written].
+    #[arg(long, value_name = "NAME")]
+    load_case: Option<String>,
     /// Output directory [default: runs/<manoeuvre name>].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -35,6 +38,7 @@ pub fn run(a: Args) -> Result<()> {
         manoeuvre: a.manoeuvre,
         vehicle: a.vehicle,
         curves: a.curves,
+        load_case: a.load_case,
         out: a.out,
         telemetry_rate_hz: a.telemetry_rate_hz,
         record: !a.no_recording,

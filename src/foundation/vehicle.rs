@@ -5,7 +5,7 @@
 //! the design ride position: the static compression of the base spring under the corner's share
 //! of the sprung weight.
 
-use crate::foundation::characteristic::{DamperSpec, Scales, SpringSpec, StopSpec, Strut, StrutSpec};
+use crate::foundation::characteristic::{DamperSpec, Scales, Spring, SpringSpec, StopSpec, Strut, StrutSpec};
 use crate::foundation::error::{Error, Result, check_positive, check_range};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -57,7 +57,8 @@ pub struct InertiaSpec {
     pub sprung_pitch_kg_m2: f64,
     /// Sprung mass yaw inertia, Izz (kg m^2).
     pub sprung_yaw_kg_m2: f64,
-    /// Product of inertia Ixz (kg m^2).
+    /// Product of inertia Ixz = integral of x z dm about the sprung centre of gravity (kg m^2);
+    /// the inertia tensor's xz entry is -Ixz.
     #[serde(default)]
     pub sprung_xz_kg_m2: f64,
     /// Front unsprung roll inertia (kg m^2).
@@ -148,6 +149,61 @@ pub struct VehicleSpec {
     pub rear: AxleSpec,
     /// What the full-vehicle model needs beyond the lumped models; absent for a lumped-only file.
     pub full_vehicle: Option<FullVehicleSpec>,
+    /// The manufacturer's mass ratings (`[ratings]`); absent: load cases are not checked
+    /// against ratings.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ratings: Option<RatingsSpec>,
+    /// Load cases (`[[load_case]]`): payloads added to the vehicle as written, which is the
+    /// reference load (its stop clearances and the URDF describe it).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub load_case: Vec<LoadCaseSpec>,
+}
+
+/// Mass ratings (`[ratings]`, kg): the gross vehicle mass (GVM, GVWR in US usage) and the gross
+/// axle weight ratings (GAWR). An axle's load is its share of the sprung mass plus its unsprung
+/// mass.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RatingsSpec {
+    /// Gross vehicle mass, the largest permitted total mass (kg).
+    pub gross_vehicle_mass_kg: f64,
+    /// Gross axle weight rating of the front axle (kg).
+    pub front_axle_kg: f64,
+    /// Gross axle weight rating of the rear axle (kg).
+    pub rear_axle_kg: f64,
+    /// Where the ratings come from.
+    #[serde(default)]
+    pub source: String,
+}
+
+/// One load case (`[[load_case]]`): a payload added to the sprung mass of the vehicle as written.
+///
+/// Datum: `payload_x_m` is measured from the front axle line, positive rearwards (the rear axle
+/// is at the wheelbase); `payload_y_m` positive to the left; `payload_cg_height_m` above the
+/// road with the body at the design ride position of the reference load (the file's own).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadCaseSpec {
+    /// Name, as `--load-case NAME` gives it.
+    pub name: String,
+    /// What the payload is and where its mass and position come from.
+    #[serde(default)]
+    pub source: String,
+    /// Payload mass (kg), > 0.
+    pub payload_kg: f64,
+    /// Payload centre of gravity behind the front axle line (m), inside the body's footprint:
+    /// `geometry.length_m` centred between the axles.
+    pub payload_x_m: f64,
+    /// Payload centre of gravity left of the centre line (m); only 0 is accepted (the lumped
+    /// models and the full vehicle's statics are left-right symmetric).
+    #[serde(default)]
+    pub payload_y_m: f64,
+    /// Payload centre of gravity height above the road (m), in (0, 2 x sprung CoG height].
+    pub payload_cg_height_m: f64,
+    /// Payload inertia about its own centre of gravity, [Ixx, Iyy, Izz] (kg m^2); absent: a point
+    /// mass.
+    #[serde(default)]
+    pub payload_inertia_kg_m2: Option<[f64; 3]>,
 }
 
 /// Full-vehicle data: the rigid-body structure (URDF), the tyre property file, suspension
@@ -264,6 +320,17 @@ impl Axle {
     pub fn corner_sprung_load_n(&self) -> f64 {
         0.5 * self.sprung_mass_kg * GRAVITY_M_S2
     }
+
+    /// Static compression of one strut from its spring's free length (m), at the wheel, under
+    /// [`Axle::corner_sprung_load_n`] with the scaled spring and the stops.
+    pub fn static_compression_m(&self) -> f64 {
+        self.strut.static_compression_m(self.corner_sprung_load_n())
+    }
+
+    /// Travel (m) from the static position to bump-stop contact (infinite without a bump stop).
+    pub fn travel_to_bump_m(&self) -> f64 {
+        self.strut.travel_to_bump_m(self.corner_sprung_load_n())
+    }
 }
 
 /// A validated vehicle with derived quantities, SI throughout.
@@ -277,6 +344,29 @@ pub struct Vehicle {
     pub front: Axle,
     /// Rear axle.
     pub rear: Axle,
+    /// The load case applied ([`Vehicle::with_load_case`]); `None`: the vehicle as written.
+    pub load_case: Option<AppliedLoadCase>,
+}
+
+/// A load case applied to a vehicle: what the full vehicle needs to place the payload on the
+/// rigid-body structure, which describes the reference (file's own) load.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AppliedLoadCase {
+    /// The case's name.
+    pub name: String,
+    /// Its index in the file's `[[load_case]]` list.
+    pub index: usize,
+    /// The vehicle file as written: the reference load.
+    pub reference: Box<VehicleSpec>,
+    /// Payload mass (kg).
+    pub payload_kg: f64,
+    /// Payload centre of gravity in the reference chassis frame (m): origin at the reference
+    /// sprung centre of gravity, x forward, y left, z up.
+    pub payload_position_m: [f64; 3],
+    /// Payload inertia about its own centre of gravity (kg m^2).
+    pub payload_inertia_kg_m2: [f64; 3],
+    /// The loaded sprung centre of gravity in the reference chassis frame (m).
+    pub cg_shift_m: [f64; 3],
 }
 
 impl Vehicle {
@@ -368,7 +458,242 @@ impl Vehicle {
                 check_brake_control(f, b)?;
             }
         }
-        Ok(Vehicle { path: path.to_path_buf(), spec, front, rear })
+        let vehicle = Vehicle { path: path.to_path_buf(), spec, front, rear, load_case: None };
+        vehicle.check_ratings_and_cases()?;
+        Ok(vehicle)
+    }
+
+    /// `[ratings]` positive and the reference load within them; load-case names unique and
+    /// every case valid ([`Vehicle::with_load_case`]).
+    fn check_ratings_and_cases(&self) -> Result<()> {
+        let f = &self.path;
+        if let Some(r) = &self.spec.ratings {
+            check_positive(f, "ratings.gross_vehicle_mass_kg", r.gross_vehicle_mass_kg)?;
+            check_positive(f, "ratings.front_axle_kg", r.front_axle_kg)?;
+            check_positive(f, "ratings.rear_axle_kg", r.rear_axle_kg)?;
+            self.check_within_ratings(f, "mass.total_kg", "the vehicle as written")?;
+        }
+        for (i, case) in self.spec.load_case.iter().enumerate() {
+            if case.name.trim().is_empty() {
+                return Err(Error::input(f, format!("load_case[{i}].name"), "must not be empty"));
+            }
+            if self.spec.load_case[..i].iter().any(|c| c.name == case.name) {
+                return Err(Error::input(
+                    f,
+                    format!("load_case[{i}].name"),
+                    format!("case \"{}\" is named twice", case.name),
+                ));
+            }
+            self.apply_load_case(i)?;
+        }
+        Ok(())
+    }
+
+    /// Axle loads (kg): each axle's share of the sprung mass plus its unsprung mass, front and
+    /// rear.
+    pub fn axle_loads_kg(&self) -> [f64; 2] {
+        [self.front.sprung_mass_kg + self.front.unsprung_mass_kg, self.rear.sprung_mass_kg + self.rear.unsprung_mass_kg]
+    }
+
+    /// Total mass and axle loads within `[ratings]` (1 g slack for rounding); errors at `key`.
+    fn check_within_ratings(&self, f: &Path, key: &str, what: &str) -> Result<()> {
+        let Some(r) = &self.spec.ratings else { return Ok(()) };
+        let slack = 1e-3;
+        let total = self.spec.mass.total_kg;
+        if total > r.gross_vehicle_mass_kg + slack {
+            return Err(Error::input(
+                f,
+                key,
+                format!(
+                    "{what}: total mass {total:.1} kg exceeds ratings.gross_vehicle_mass_kg = {} kg",
+                    r.gross_vehicle_mass_kg
+                ),
+            ));
+        }
+        for ((name, load), rating) in
+            ["front", "rear"].iter().zip(self.axle_loads_kg()).zip([r.front_axle_kg, r.rear_axle_kg])
+        {
+            if load > rating + slack {
+                return Err(Error::input(
+                    f,
+                    key,
+                    format!("{what}: {name} axle load {load:.1} kg exceeds ratings.{name}_axle_kg = {rating} kg"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The names of the file's load cases, in file order.
+    pub fn load_case_names(&self) -> Vec<String> {
+        self.spec.load_case.iter().map(|c| c.name.clone()).collect()
+    }
+
+    /// The vehicle as written (the reference load, no load case), with the same strut scales.
+    pub fn unloaded(&self) -> Vehicle {
+        let Some(l) = &self.load_case else { return self.clone() };
+        let spec = (*l.reference).clone();
+        let (m, g) = (spec.mass.sprung_kg, &spec.geometry);
+        let wb = g.cg_to_front_axle_m + g.cg_to_rear_axle_m;
+        let mut front = self.front.clone();
+        let mut rear = self.rear.clone();
+        front.sprung_mass_kg = m * g.cg_to_rear_axle_m / wb;
+        rear.sprung_mass_kg = m * g.cg_to_front_axle_m / wb;
+        Vehicle { path: self.path.clone(), spec, front, rear, load_case: None }
+    }
+
+    /// The vehicle file as written (the reference load), also when a load case is applied.
+    pub fn reference_spec(&self) -> &VehicleSpec {
+        self.load_case.as_ref().map_or(&self.spec, |l| &l.reference)
+    }
+
+    /// The vehicle with the load case `name` applied to the vehicle as written: its payload
+    /// added to the sprung mass, the sprung centre of gravity and inertias combined (parallel-axis
+    /// theorem), each axle's sprung mass from the new centre of gravity. The struts keep their
+    /// stops where the reference load put them, so the static compression grows and the travel
+    /// left to the bump stop shrinks by as much. Scales already applied are kept. An unknown name
+    /// is an error at key `load_case` listing the known ones.
+    pub fn with_load_case(&self, name: &str) -> Result<Vehicle> {
+        let cases = &self.reference_spec().load_case;
+        match cases.iter().position(|c| c.name == name) {
+            Some(i) => self.apply_load_case(i),
+            None => {
+                let known: Vec<String> = cases.iter().map(|c| format!("\"{}\"", c.name)).collect();
+                Err(Error::input(
+                    &self.path,
+                    "load_case",
+                    if known.is_empty() {
+                        format!("no load case \"{name}\": the file has none")
+                    } else {
+                        format!("no load case \"{name}\"; the file has {}", known.join(", "))
+                    },
+                ))
+            }
+        }
+    }
+
+    /// [`Vehicle::with_load_case`] of the case at `index`, with its checks.
+    fn apply_load_case(&self, index: usize) -> Result<Vehicle> {
+        let f = &self.path;
+        let reference = self.reference_spec().clone();
+        let case = &reference.load_case[index];
+        let key = |k: &str| format!("load_case[{index}].{k}");
+        let why = |reason: String| format!("case \"{}\": {reason}", case.name);
+        let m_p = case.payload_kg;
+        if !m_p.is_finite() || m_p <= 0.0 {
+            return Err(Error::input(f, key("payload_kg"), why(format!("must be a positive mass, got {m_p}"))));
+        }
+        let g = &reference.geometry;
+        let wheelbase = g.cg_to_front_axle_m + g.cg_to_rear_axle_m;
+        // The body's footprint: length_m centred between the axles (as the cone check has it).
+        let (x_lo, x_hi) = (0.5 * (wheelbase - g.length_m), 0.5 * (wheelbase + g.length_m));
+        let x_p = case.payload_x_m;
+        if !x_p.is_finite() || x_p < x_lo || x_p > x_hi {
+            return Err(Error::input(
+                f,
+                key("payload_x_m"),
+                why(format!(
+                    "{x_p} m behind the front axle lies outside the vehicle (its {} m length spans [{x_lo:.3}, {x_hi:.3}] m)",
+                    g.length_m
+                )),
+            ));
+        }
+        if case.payload_y_m != 0.0 {
+            return Err(Error::input(
+                f,
+                key("payload_y_m"),
+                why(format!(
+                    "{} m: only 0 is accepted (the lumped models and the full vehicle's statics are left-right symmetric)",
+                    case.payload_y_m
+                )),
+            ));
+        }
+        let h_p = case.payload_cg_height_m;
+        let h_max = 2.0 * g.sprung_cg_height_m;
+        if !h_p.is_finite() || h_p <= 0.0 || h_p > h_max {
+            return Err(Error::input(
+                f,
+                key("payload_cg_height_m"),
+                why(format!(
+                    "{h_p} m lies outside the vehicle: it must be above the road and at most twice the sprung centre of gravity height ({h_max} m)"
+                )),
+            ));
+        }
+        let inertia_p = case.payload_inertia_kg_m2.unwrap_or([0.0; 3]);
+        if inertia_p.iter().any(|i| !i.is_finite() || *i < 0.0) {
+            return Err(Error::input(
+                f,
+                key("payload_inertia_kg_m2"),
+                why("each inertia must be finite and >= 0".into()),
+            ));
+        }
+        // Combined sprung mass, centre of gravity and inertias (reference chassis frame: origin
+        // at the reference sprung CoG, x forward, z up).
+        let m_s = reference.mass.sprung_kg;
+        let m = m_s + m_p;
+        let p = [g.cg_to_front_axle_m - x_p, case.payload_y_m, h_p - g.sprung_cg_height_m];
+        let c: [f64; 3] = std::array::from_fn(|k| m_p * p[k] / m);
+        let ds: [f64; 3] = std::array::from_fn(|k| -c[k]);
+        let dp: [f64; 3] = std::array::from_fn(|k| p[k] - c[k]);
+        let i = &reference.inertia;
+        let mut spec = reference.clone();
+        spec.mass.sprung_kg = m;
+        spec.mass.total_kg = reference.mass.total_kg + m_p;
+        spec.geometry.cg_to_front_axle_m = g.cg_to_front_axle_m - c[0];
+        spec.geometry.cg_to_rear_axle_m = wheelbase - spec.geometry.cg_to_front_axle_m;
+        spec.geometry.sprung_cg_height_m = g.sprung_cg_height_m + c[2];
+        let parallel =
+            |a: usize, b: usize| m_s * (ds[a] * ds[a] + ds[b] * ds[b]) + m_p * (dp[a] * dp[a] + dp[b] * dp[b]);
+        spec.inertia.sprung_roll_kg_m2 = i.sprung_roll_kg_m2 + inertia_p[0] + parallel(1, 2);
+        spec.inertia.sprung_pitch_kg_m2 = i.sprung_pitch_kg_m2 + inertia_p[1] + parallel(0, 2);
+        spec.inertia.sprung_yaw_kg_m2 = i.sprung_yaw_kg_m2 + inertia_p[2] + parallel(0, 1);
+        spec.inertia.sprung_xz_kg_m2 = i.sprung_xz_kg_m2 + m_s * ds[0] * ds[2] + m_p * dp[0] * dp[2];
+        let wb = spec.geometry.cg_to_front_axle_m + spec.geometry.cg_to_rear_axle_m;
+        let mut front = self.front.clone();
+        let mut rear = self.rear.clone();
+        front.sprung_mass_kg = m * spec.geometry.cg_to_rear_axle_m / wb;
+        rear.sprung_mass_kg = m * spec.geometry.cg_to_front_axle_m / wb;
+        let applied = AppliedLoadCase {
+            name: case.name.clone(),
+            index,
+            reference: Box::new(reference.clone()),
+            payload_kg: m_p,
+            payload_position_m: p,
+            payload_inertia_kg_m2: inertia_p,
+            cg_shift_m: c,
+        };
+        let loaded = Vehicle { path: self.path.clone(), spec, front, rear, load_case: Some(applied) };
+        loaded.check_within_ratings(f, &key("payload_kg"), &format!("case \"{}\"", case.name))?;
+        for (name, axle) in [("front", &loaded.front), ("rear", &loaded.rear)] {
+            let load = axle.corner_sprung_load_n();
+            let x = axle.strut.spring.compression_for_force_m(load);
+            if let Some(b) = &axle.strut.bump
+                && x >= b.contact_compression_m
+            {
+                return Err(Error::input(
+                    f,
+                    key("payload_kg"),
+                    why(format!(
+                        "bottoms the {name} spring at rest: {load:.0} N a corner compresses it {:.1} mm, onto its bump stop (contact at {:.1} mm)",
+                        1e3 * x,
+                        1e3 * b.contact_compression_m
+                    )),
+                ));
+            }
+            if let Spring::Table(t) = &axle.strut.spring
+                && x > t.x()[t.x().len() - 1]
+            {
+                return Err(Error::input(
+                    f,
+                    key("payload_kg"),
+                    why(format!(
+                        "the {name} spring cannot carry it: {load:.0} N a corner lies beyond its table's last force ({} N)",
+                        t.y()[t.y().len() - 1]
+                    )),
+                ));
+            }
+        }
+        Ok(loaded)
     }
 
     /// One axle.

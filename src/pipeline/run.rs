@@ -18,6 +18,8 @@ pub struct RunRequest {
     pub vehicle: PathBuf,
     /// Optimised curves to apply.
     pub curves: Option<PathBuf>,
+    /// Load case of the vehicle file to apply (`[[load_case]]` name).
+    pub load_case: Option<String>,
     /// Output directory; `runs/<manoeuvre stem>` when absent.
     pub out: Option<PathBuf>,
     /// Sample rate of `telemetry.csv` (Hz).
@@ -40,11 +42,14 @@ pub struct RunReport {
 pub fn run(req: &RunRequest) -> Result<RunReport> {
     let started = std::time::Instant::now();
     let m = Manoeuvre::load(&req.manoeuvre)?;
-    let vehicle = super::vehicle_with_curves(&req.vehicle, req.curves.as_deref())?;
+    let vehicle = super::loaded_vehicle(&req.vehicle, req.load_case.as_deref(), req.curves.as_deref())?;
     let out = req.out.clone().unwrap_or_else(|| default_out(&req.manoeuvre));
-    let inputs = serde_json::json!({
+    let mut inputs = serde_json::json!({
         "manoeuvre": req.manoeuvre, "vehicle": req.vehicle, "curves": req.curves, "spec": m.spec,
     });
+    if let Some(name) = &req.load_case {
+        inputs["load_case"] = serde_json::json!(name);
+    }
     let staged = StagedDir::new(&out)?;
     let mut writer = RunWriter::new(&m, &vehicle, staged.path(), req.telemetry_rate_hz, req.record, inputs)?;
     let outcome = execute(&m, &vehicle, &mut writer)?;

@@ -25,11 +25,54 @@ pub struct MeasuredFrequencies {
     pub rear_hop_hz: f64,
 }
 
+/// The statics of a load case against the vehicle as written (front, rear; per strut at the
+/// wheel for compressions and travels).
+#[derive(Debug, Clone, Serialize)]
+pub struct LoadCaseStatics {
+    /// The case's name.
+    pub name: String,
+    /// Payload (kg).
+    pub payload_kg: f64,
+    /// Total mass with the payload (kg).
+    pub total_mass_kg: f64,
+    /// Axle loads, sprung share plus unsprung (kg).
+    pub axle_loads_kg: [f64; 2],
+    /// Static spring compression from free length (m).
+    pub static_compression_m: [f64; 2],
+    /// Static spring compression of the vehicle as written (m).
+    pub reference_static_compression_m: [f64; 2],
+    /// Travel left from the static position to the bump stop (m).
+    pub travel_to_bump_m: [f64; 2],
+    /// Travel to the bump stop of the vehicle as written (m).
+    pub reference_travel_to_bump_m: [f64; 2],
+}
+
+impl LoadCaseStatics {
+    /// The statics of `vehicle`'s load case; `None` without one.
+    pub fn of(vehicle: &Vehicle) -> Option<LoadCaseStatics> {
+        let l = vehicle.load_case.as_ref()?;
+        let r = vehicle.unloaded();
+        Some(LoadCaseStatics {
+            name: l.name.clone(),
+            payload_kg: l.payload_kg,
+            total_mass_kg: vehicle.spec.mass.total_kg,
+            axle_loads_kg: vehicle.axle_loads_kg(),
+            static_compression_m: [vehicle.front.static_compression_m(), vehicle.rear.static_compression_m()],
+            reference_static_compression_m: [r.front.static_compression_m(), r.rear.static_compression_m()],
+            travel_to_bump_m: [vehicle.front.travel_to_bump_m(), vehicle.rear.travel_to_bump_m()],
+            reference_travel_to_bump_m: [r.front.travel_to_bump_m(), r.rear.travel_to_bump_m()],
+        })
+    }
+}
+
 /// Everything `inspect` reports.
 #[derive(Debug, Clone, Serialize)]
 pub struct Inspection {
     /// Vehicle file.
     pub vehicle: String,
+    /// The load case applied, with its statics; absent for the vehicle as written.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub load_case: Option<LoadCaseStatics>,
     /// Static wheel loads FL, FR, RL, RR from statics (N).
     pub wheel_loads_statics_n: [f64; 4],
     /// Static wheel loads FL, FR, RL, RR of the rapier model at rest after 1 s (N).
@@ -166,7 +209,7 @@ fn free_vibration_hz(v: &Vehicle, shape: &[f64; 7], coordinate: usize, duration_
 /// Inspects `vehicle` (its scales applied).
 pub fn inspect(vehicle: &Vehicle) -> Result<Inspection> {
     let full = vehicle.full()?;
-    let structure = Structure::load(&vehicle.resolve(&full.urdf))?;
+    let structure = Structure::for_vehicle(vehicle)?;
     let tyre = crate::verification::tyre::read_tir(&vehicle.resolve(&full.tyre_file))?;
     let ride = ride_model(vehicle, &structure);
     let mut sim = at_rest(vehicle, SimOptions::default())?;
@@ -199,6 +242,7 @@ pub fn inspect(vehicle: &Vehicle) -> Result<Inspection> {
     let steady_state = constant_steer_gradients(vehicle, &single_track)?;
     Ok(Inspection {
         vehicle: vehicle.path.display().to_string(),
+        load_case: LoadCaseStatics::of(vehicle),
         wheel_loads_statics_n: static_wheel_loads_n(vehicle),
         wheel_loads_simulation_n: loads,
         understeer_gradient_deg_per_g: single_track.understeer_gradient_deg_per_g(),

@@ -11,7 +11,7 @@
 //! `*_wheel_spin` (continuous about y).
 
 use crate::foundation::error::{Error, Result};
-use crate::foundation::vehicle::Vehicle;
+use crate::foundation::vehicle::{AppliedLoadCase, Vehicle};
 use std::path::{Path, PathBuf};
 
 /// Mass properties of one rigid body (principal axes aligned with its frame).
@@ -60,8 +60,13 @@ pub struct RearAxle {
 pub struct Structure {
     /// The URDF file.
     pub path: PathBuf,
-    /// Sprung body.
+    /// Sprung body (with a load case: chassis and payload combined, inertias about the combined
+    /// centre of gravity in the chassis axes).
     pub chassis: MassData,
+    /// Product of inertia of the sprung body, integral of x z dm about its centre of gravity
+    /// (kg m^2): 0 from the URDF, which has principal axes along the link frame; a payload above or
+    /// below and ahead of or behind the centre of gravity adds to it.
+    pub chassis_product_xz_kg_m2: f64,
     /// Chassis visual box (m): full lengths, and its centre in the chassis frame.
     pub chassis_box_m: ([f64; 3], [f64; 3]),
     /// Front left, front right.
@@ -350,11 +355,61 @@ impl Structure {
         Ok(Structure {
             path: path.to_path_buf(),
             chassis,
+            chassis_product_xz_kg_m2: 0.0,
             chassis_box_m,
             front: [front[0], front[1]],
             rear,
             wheel_visual_radius_m: wheel_radius,
         })
+    }
+
+    /// The structure of `vehicle`: its URDF, cross-checked against the vehicle file as written
+    /// ([`Structure::check_against`]), then carrying the load case's payload when one is applied
+    /// ([`Structure::carry`]).
+    pub fn for_vehicle(vehicle: &Vehicle) -> Result<Structure> {
+        let full = vehicle.full()?;
+        let mut s = Structure::load(&vehicle.resolve(&full.urdf))?;
+        s.check_against(vehicle, full.front_roll_centre_height_m)?;
+        if let Some(l) = &vehicle.load_case {
+            s.carry(l);
+        }
+        Ok(s)
+    }
+
+    /// Adds a load case's payload to the chassis: the chassis frame moves to the combined centre
+    /// of gravity (every anchor and the visual box shift by the opposite amount, so the body
+    /// stays where it was) and the chassis takes the combined mass and inertias (parallel-axis
+    /// theorem, with the URDF's own chassis mass).
+    pub fn carry(&mut self, load: &AppliedLoadCase) {
+        let (m_c, m_p) = (self.chassis.mass_kg, load.payload_kg);
+        let m = m_c + m_p;
+        let p = load.payload_position_m;
+        let c: [f64; 3] = std::array::from_fn(|k| m_p * p[k] / m);
+        let dc: [f64; 3] = std::array::from_fn(|k| -c[k]);
+        let dp: [f64; 3] = std::array::from_fn(|k| p[k] - c[k]);
+        let parallel =
+            |a: usize, b: usize| m_c * (dc[a] * dc[a] + dc[b] * dc[b]) + m_p * (dp[a] * dp[a] + dp[b] * dp[b]);
+        let i = self.chassis.inertia_kg_m2;
+        let ip = load.payload_inertia_kg_m2;
+        self.chassis = MassData {
+            mass_kg: m,
+            inertia_kg_m2: [
+                i[0] + ip[0] + parallel(1, 2),
+                i[1] + ip[1] + parallel(0, 2),
+                i[2] + ip[2] + parallel(0, 1),
+            ],
+        };
+        self.chassis_product_xz_kg_m2 += m_c * dc[0] * dc[2] + m_p * dp[0] * dp[2];
+        let shift = |a: &mut [f64; 3]| {
+            for (x, d) in a.iter_mut().zip(c) {
+                *x -= d;
+            }
+        };
+        for corner in &mut self.front {
+            shift(&mut corner.anchor_m);
+        }
+        shift(&mut self.rear.anchor_m);
+        shift(&mut self.chassis_box_m.1);
     }
 
     /// Cross-checks the structure against the vehicle TOML: every disagreement is an error naming
@@ -374,13 +429,13 @@ impl Structure {
                 ));
             }
         }
-        self.check_front_axes(v.spec.geometry.track_front_m, front_roll_centre_height_m)
+        self.check_front_axes(v.reference_spec().geometry.track_front_m, front_roll_centre_height_m)
     }
 
     /// The quantities the URDF and the TOML both give: (URDF item, URDF value, TOML key, TOML
     /// value, relative tolerance).
     fn checks(&self, v: &Vehicle) -> Vec<(String, f64, &'static str, f64, f64)> {
-        let s = &v.spec;
+        let s = v.reference_spec();
         let mut checks: Vec<(String, f64, &'static str, f64, f64)> = vec![
             ("link chassis: mass".into(), self.chassis.mass_kg, "mass.sprung_kg", s.mass.sprung_kg, 0.005),
             (

@@ -13,7 +13,7 @@ use super::{
 };
 use crate::foundation::error::{Error, Result};
 use crate::foundation::road::RoadSurface;
-use crate::foundation::vehicle::{GRAVITY_M_S2, Vehicle};
+use crate::foundation::vehicle::{GRAVITY_M_S2, Vehicle, VehicleSpec};
 use crate::verification::structure::Structure;
 use crate::verification::tyre::SlipState;
 use rapier3d_f64::prelude::*;
@@ -56,14 +56,22 @@ fn body(mass: &crate::verification::structure::MassData, pose: Pose, linvel: Vec
         .can_sleep(false)
 }
 
+/// Strut loads (N), front and rear: half of each axle's share of the sprung weight, from the
+/// centre of gravity position of `s`.
+fn strut_loads_n(s: &VehicleSpec) -> [f64; 2] {
+    let wheelbase = s.geometry.cg_to_front_axle_m + s.geometry.cg_to_rear_axle_m;
+    let sprung_front = s.mass.sprung_kg * s.geometry.cg_to_rear_axle_m / wheelbase;
+    let sprung_rear = s.mass.sprung_kg - sprung_front;
+    [0.5 * sprung_front * GRAVITY_M_S2, 0.5 * sprung_rear * GRAVITY_M_S2]
+}
+
 impl Simulation {
     /// Builds the simulation of `vehicle` (its scales already applied) on `road`, in static
     /// equilibrium at `start`. The ground under the four wheels should be plane there (a flat
     /// lead-in), for the equilibrium is solved on the plane through the road heights below them.
     pub fn new(vehicle: &Vehicle, road: RoadSurface, start: StartPose, options: SimOptions) -> Result<Simulation> {
         let full = vehicle.full()?.clone();
-        let structure = Structure::load(&vehicle.resolve(&full.urdf))?;
-        structure.check_against(vehicle, full.front_roll_centre_height_m)?;
+        let structure = Structure::for_vehicle(vehicle)?;
         let tir = vehicle.resolve(&full.tyre_file);
         let tyre = crate::verification::tyre::read_tir(&tir)?;
         let rolling = vehicle.spec.tyre.rolling_radius_m;
@@ -82,15 +90,15 @@ impl Simulation {
         let g = GRAVITY_M_S2;
         let s = &vehicle.spec;
         let wheelbase = vehicle.wheelbase_m();
-        // Statics: corner loads from the CoG position.
-        let sprung_front = s.mass.sprung_kg * s.geometry.cg_to_rear_axle_m / wheelbase;
-        let sprung_rear = s.mass.sprung_kg - sprung_front;
-        let front_strut_load = 0.5 * sprung_front * g;
-        let rear_strut_load = 0.5 * sprung_rear * g;
+        // Statics: corner loads from the CoG position. The joints' zero (the URDF's wheel
+        // positions) is the design position: the base springs under the reference load, the
+        // vehicle file as written; a load case's payload compresses them further.
+        let [front_strut_load, rear_strut_load] = strut_loads_n(s);
+        let reference = strut_loads_n(vehicle.reference_spec());
         let struts = [vehicle.front.strut.clone(), vehicle.rear.strut.clone()];
         let design = [
-            vehicle.front.strut.with_scales(Default::default()).static_compression_m(front_strut_load),
-            vehicle.rear.strut.with_scales(Default::default()).static_compression_m(rear_strut_load),
+            vehicle.front.strut.with_scales(Default::default()).static_compression_m(reference[0]),
+            vehicle.rear.strut.with_scales(Default::default()).static_compression_m(reference[1]),
         ];
         let k_t = s.tyre.vertical_stiffness_n_per_m;
         // The tyre spring must be resolved by the step: at least MIN_STEPS_PER_HOP steps per
@@ -146,7 +154,19 @@ impl Simulation {
         let mut world = PhysicsWorld { gravity: Vector::new(0.0, 0.0, -g), ..Default::default() };
         world.integration_parameters.dt = options.dt_s;
         world.integration_parameters.num_solver_iterations = options.solver_iterations;
-        let chassis = world.insert_body(body(&structure.chassis, chassis_pose, v0));
+        let mut chassis_body = body(&structure.chassis, chassis_pose, v0);
+        if structure.chassis_product_xz_kg_m2 != 0.0 {
+            let [ixx, iyy, izz] = structure.chassis.inertia_kg_m2;
+            let ixz = structure.chassis_product_xz_kg_m2;
+            let tensor =
+                Matrix::from_cols(Vector::new(ixx, 0.0, -ixz), Vector::new(0.0, iyy, 0.0), Vector::new(-ixz, 0.0, izz));
+            chassis_body = chassis_body.additional_mass_properties(MassProperties::with_inertia_matrix(
+                Vector::ZERO,
+                structure.chassis.mass_kg,
+                tensor,
+            ));
+        }
+        let chassis = world.insert_body(chassis_body);
         let mut carriers = [chassis; 2];
         for (i, c) in structure.front.iter().enumerate() {
             let centre = chassis_pose.transform_point(v3(c.anchor_m)) + (rot * v3(c.axis)) * s_front;
