@@ -246,18 +246,18 @@ fn bad_load_cases_are_one_line_errors_naming_file_key_and_case_and_write_nothing
             "payload_kg = 886.1\npayload_x_m = 1.4815\npayload_y_m = 0.3",
             &["load_case[2].payload_y_m", "only 0"],
         ),
-        ("negative.toml", "payload_kg = -5.0\npayload_x_m = 1.4815", &["load_case[2].payload_kg", "positive"]),
+        ("negative.toml", "payload_kg = -5.0\npayload_x_m = 1.4815", &["load_case[2].payload_kg", "must be"]),
     ];
     for (name, to, needles) in cases {
         let p = edited_copy(&dir, "vehicles/van.toml", name, full, to);
         let mut n = vec![name];
         n.extend_from_slice(needles);
-        fails_with(&ridelab(&["inspect", "--vehicle", p.to_str().unwrap()]), &n);
+        fails_with(&ridelab(&["inspect", "--vehicle", p.to_str().unwrap(), "--load-case", "full payload"]), &n);
     }
     let p =
         edited_copy(&dir, "vehicles/van.toml", "low.toml", "payload_cg_height_m = 0.9585", "payload_cg_height_m = 0.0");
     fails_with(
-        &ridelab(&["inspect", "--vehicle", p.to_str().unwrap()]),
+        &ridelab(&["inspect", "--vehicle", p.to_str().unwrap(), "--load-case", "full payload"]),
         &["low.toml", "load_case[2].payload_cg_height_m", "outside the vehicle"],
     );
     // Without ratings to stop it first, a rear-heavy payload bottoms the leaf at rest.
@@ -268,7 +268,16 @@ fn bad_load_cases_are_one_line_errors_naming_file_key_and_case_and_write_nothing
     let p = dir.join("bottoms.toml");
     std::fs::write(&p, text).unwrap();
     fails_with(
-        &ridelab(&["run", "manoeuvres/ride.toml", "--vehicle", p.to_str().unwrap(), "--out", o]),
+        &ridelab(&[
+            "run",
+            "manoeuvres/ride.toml",
+            "--vehicle",
+            p.to_str().unwrap(),
+            "--load-case",
+            "full payload",
+            "--out",
+            o,
+        ]),
         &["bottoms.toml", "load_case[2].payload_kg", "\"full payload\"", "bottoms the rear spring"],
     );
     assert!(!out.exists(), "nothing written");

@@ -463,8 +463,9 @@ impl Vehicle {
         Ok(vehicle)
     }
 
-    /// `[ratings]` positive and the reference load within them; load-case names unique and
-    /// every case valid ([`Vehicle::with_load_case`]).
+    /// `[ratings]` positive and the reference load within them; load-case names present and
+    /// unique. A case's payload is checked when it is applied ([`Vehicle::with_load_case`]), so a
+    /// file whose springs cannot carry a case still serves every other use.
     fn check_ratings_and_cases(&self) -> Result<()> {
         let f = &self.path;
         if let Some(r) = &self.spec.ratings {
@@ -484,7 +485,26 @@ impl Vehicle {
                     format!("case \"{}\" is named twice", case.name),
                 ));
             }
-            self.apply_load_case(i)?;
+            // Numbers finite on load; where the payload sits and what it does is checked when
+            // the case is applied.
+            let key = |k: &str| format!("load_case[{i}].{k}");
+            check_positive(f, &key("payload_kg"), case.payload_kg)?;
+            for (k, v) in [
+                ("payload_x_m", case.payload_x_m),
+                ("payload_y_m", case.payload_y_m),
+                ("payload_cg_height_m", case.payload_cg_height_m),
+            ] {
+                if !v.is_finite() {
+                    return Err(Error::input(f, key(k), format!("case \"{}\": must be finite, got {v}", case.name)));
+                }
+            }
+            if case.payload_inertia_kg_m2.is_some_and(|i| i.iter().any(|x| !x.is_finite() || *x < 0.0)) {
+                return Err(Error::input(
+                    f,
+                    key("payload_inertia_kg_m2"),
+                    format!("case \"{}\": each inertia must be finite and >= 0", case.name),
+                ));
+            }
         }
         Ok(())
     }
