@@ -6,4 +6,5 @@ pub mod io;
 pub mod progress;
 pub mod road;
 pub mod signal;
+pub mod statistics;
 pub mod vehicle;
