@@ -294,6 +294,9 @@ pub trait LumpedModel<const W: usize>: Sized {
     /// The same model with other scales (eq 15).
     fn with_scales(&self, scales: Scales) -> Self;
 
+    /// Static load on each tyre on a level road (N): the weight it carries, `k_t d_0`.
+    fn static_tyre_load_n(&self) -> f64;
+
     /// Runs `B` models over the same road in lockstep from static equilibrium, handing `sink`
     /// the samples of every step (step index, then one sample per model) instead of storing
     /// them; each model's samples equal its single run's bit for bit.
@@ -397,6 +400,10 @@ impl LumpedModel<1> for QuarterCar {
 
     fn with_scales(&self, scales: Scales) -> QuarterCar {
         QuarterCar { strut: self.strut.with_scales(scales), ..self.clone() }
+    }
+
+    fn static_tyre_load_n(&self) -> f64 {
+        self.tyre.stiffness_n_per_m * self.static_deflections_m().1
     }
 
     #[inline]
@@ -504,6 +511,10 @@ impl LumpedModel<2> for HalfCar {
 
     fn with_scales(&self, scales: Scales) -> HalfCar {
         HalfCar { strut: self.strut.with_scales(scales), ..self.clone() }
+    }
+
+    fn static_tyre_load_n(&self) -> f64 {
+        self.tyre.stiffness_n_per_m * self.static_deflections_m().1
     }
 
     #[inline]

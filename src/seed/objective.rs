@@ -79,6 +79,10 @@ pub struct Problem {
     pub transient_s: f64,
     /// Weights (w1, w2, w3) of eqs 21-22; w3 is ignored by the quarter car.
     pub weights: [f64; 3],
+    /// The road-holding index weighted by w2: the seed's tyre-force range (default) or the
+    /// dynamic load coefficient.
+    #[serde(default)]
+    pub road_holding: RoadHolding,
     /// Divide each index by its value for the base design (scales 1, 1).
     pub normalise: bool,
     /// Bounds on the spring scale.
@@ -113,6 +117,7 @@ impl Problem {
             duration_s: 10.0,
             transient_s: 1.0,
             weights: [1.0, 1.0, 1.0],
+            road_holding: RoadHolding::TyreForceRange,
             normalise: true,
             spring_bounds: (0.5, 2.0),
             damper_bounds: (0.3, 3.0),
@@ -165,6 +170,64 @@ pub struct Indices {
     pub tyre_force_range_n: f64,
     /// I3: RMS body roll angle (rad) (eq 22); 0 for the quarter car.
     pub roll_rms_rad: f64,
+    /// Dynamic load coefficient (Cebon 1999): the standard deviation of the tyre load over the
+    /// static tyre load (dimensionless); for the half car the mean of the two wheels.
+    pub dynamic_load_coefficient: f64,
+}
+
+impl Indices {
+    /// Every index 1 (the placeholder normalisation before the base design is known).
+    pub const UNIT: Indices = Indices {
+        body_accel_wrms_m_s2: 1.0,
+        tyre_force_range_n: 1.0,
+        roll_rms_rad: 1.0,
+        dynamic_load_coefficient: 1.0,
+    };
+    /// Every index 0.
+    pub const ZERO: Indices = Indices {
+        body_accel_wrms_m_s2: 0.0,
+        tyre_force_range_n: 0.0,
+        roll_rms_rad: 0.0,
+        dynamic_load_coefficient: 0.0,
+    };
+    /// Every index NaN (a design that could not be evaluated).
+    pub const NAN: Indices = Indices {
+        body_accel_wrms_m_s2: f64::NAN,
+        tyre_force_range_n: f64::NAN,
+        roll_rms_rad: f64::NAN,
+        dynamic_load_coefficient: f64::NAN,
+    };
+
+    /// The road-holding index `choice` names.
+    pub fn road_holding(&self, choice: RoadHolding) -> f64 {
+        match choice {
+            RoadHolding::TyreForceRange => self.tyre_force_range_n,
+            RoadHolding::DynamicLoadCoefficient => self.dynamic_load_coefficient,
+        }
+    }
+}
+
+/// The road-holding index of the objective (study-file key `road_holding`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RoadHolding {
+    /// The seed's I2, the tyre-force range max - min (eq 21): an extreme value, it grows with the
+    /// record length.
+    #[default]
+    TyreForceRange,
+    /// The dynamic load coefficient std(F_z) / F_z,static (Cebon 1999), which does not grow
+    /// with the record length.
+    DynamicLoadCoefficient,
+}
+
+impl RoadHolding {
+    /// `tyre_force_range` or `dynamic_load_coefficient`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RoadHolding::TyreForceRange => "tyre_force_range",
+            RoadHolding::DynamicLoadCoefficient => "dynamic_load_coefficient",
+        }
+    }
 }
 
 /// One objective evaluation.
@@ -218,14 +281,74 @@ pub struct Workspace {
     weighter: FrequencyWeighter,
 }
 
-/// The objective of a [`Problem`] on one vehicle, with the road sampled once.
-pub struct Objective {
-    /// The problem.
-    pub problem: Problem,
+/// One operating case on one road realisation, as handed to [`Objective::from_cases`]: the
+/// vehicle (with its load case applied), the road profile and the speed.
+#[derive(Debug, Clone)]
+pub struct CaseInput<'a> {
+    /// Which operating case (index into the study's case list).
+    pub case: usize,
+    /// Which road realisation of it (0-based).
+    pub realisation: usize,
+    /// The case's weight in the weighted mean (> 0).
+    pub weight: f64,
+    /// The vehicle in the case's load.
+    pub vehicle: Vehicle,
+    /// The road realisation.
+    pub profile: &'a Profile,
+    /// Constant speed (m/s).
+    pub speed_m_s: f64,
+}
+
+/// One case and realisation as the objective holds it: the model's road input sampled once
+/// (common random numbers: every design drives over these same samples) and the base design's
+/// indices on it.
+struct CaseRoad {
+    case: usize,
+    realisation: usize,
+    weight: f64,
     vehicle: Vehicle,
     road: RoadInput,
+    base: Indices,
+}
+
+/// One design's indices and objective on one case and realisation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CaseEvaluation {
+    /// Operating case.
+    pub case: usize,
+    /// Road realisation.
+    pub realisation: usize,
+    /// The case's weight.
+    pub weight: f64,
+    /// Raw indices.
+    pub indices: Indices,
+    /// The base design's raw indices on the same case and road.
+    pub base: Indices,
+    /// The case's objective (eq 21 or 22, normalised by `base` if the problem asks).
+    pub objective: f64,
+}
+
+/// How the cases' objectives combine into the one SLSQP minimises (study-file key `combine`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Combination {
+    /// Weighted mean over every case and realisation.
+    #[default]
+    WeightedMean,
+    /// The worst case: the largest of the cases' objectives, each a mean over its realisations.
+    WorstCase,
+}
+
+/// The objective of a [`Problem`] on one vehicle: the seed's single road, or a study's operating
+/// cases each on its road realisations, every road sampled once.
+pub struct Objective {
+    /// The problem: model, axle, integration, weights, bounds and constraints; its road, speed
+    /// and the vehicle's load are those of the first case.
+    pub problem: Problem,
+    cases: std::sync::Arc<Vec<CaseRoad>>,
+    combination: Combination,
     skip: usize,
-    /// Indices of the base design, used for normalisation.
+    /// Indices of the base design (scales 1, 1), averaged over the cases with their weights.
     pub base: Indices,
 }
 
@@ -239,69 +362,159 @@ impl Objective {
 
     /// Builds the objective on a given road profile.
     pub fn with_profile(vehicle: &Vehicle, problem: Problem, profile: &Profile) -> Result<Objective> {
-        let road = RoadInput::new(profile, problem.speed_m_s, problem.dt_s, problem.duration_s, 0.0);
+        let speed_m_s = problem.speed_m_s;
+        let case = CaseInput { case: 0, realisation: 0, weight: 1.0, vehicle: vehicle.clone(), profile, speed_m_s };
+        Self::from_cases(problem, vec![case], Combination::WeightedMean)
+    }
+
+    /// Builds the objective over several cases and road realisations (all run for the problem's
+    /// `duration_s` at its `dt_s`), each normalised by the base design on its own road; the base
+    /// design is evaluated on every case, in parallel.
+    pub fn from_cases(problem: Problem, cases: Vec<CaseInput>, combination: Combination) -> Result<Objective> {
+        if cases.is_empty() {
+            return Err(Error::numerical("objective", "no cases to evaluate"));
+        }
         let skip = (problem.transient_s / problem.dt_s).round() as usize;
-        let mut obj = Objective {
-            problem,
-            vehicle: vehicle.clone(),
-            road,
-            skip,
-            base: Indices { body_accel_wrms_m_s2: 1.0, tyre_force_range_n: 1.0, roll_rms_rad: 1.0 },
-        };
-        let mut ws = obj.workspace();
-        let base = obj.indices(Scales::default(), &mut ws);
-        for (name, v) in
-            [("body acceleration", base.body_accel_wrms_m_s2), ("tyre force range", base.tyre_force_range_n)]
-        {
-            if !(v.is_finite() && v > 0.0) {
+        let roads: Vec<CaseRoad> = cases
+            .into_iter()
+            .map(|c| CaseRoad {
+                case: c.case,
+                realisation: c.realisation,
+                weight: c.weight,
+                road: RoadInput::new(c.profile, c.speed_m_s, problem.dt_s, problem.duration_s, 0.0),
+                vehicle: c.vehicle,
+                base: Indices::UNIT,
+            })
+            .collect();
+        let mut obj = Objective { problem, cases: std::sync::Arc::new(roads), combination, skip, base: Indices::UNIT };
+        let bases = obj.case_indices(&[Scales::default()], None);
+        for (c, base) in obj.cases.iter().zip(&bases) {
+            let base = base[0];
+            let which = if obj.cases.len() > 1 {
+                format!(" (case {}, road realisation {})", c.case + 1, c.realisation + 1)
+            } else {
+                String::new()
+            };
+            for (name, v) in
+                [("body acceleration", base.body_accel_wrms_m_s2), ("tyre force range", base.tyre_force_range_n)]
+            {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(Error::numerical(
+                        "base design",
+                        format!(
+                            "{name} index is {v}{which}: the model cannot run the vehicle's own curves; check the spring (its static compression under the corner load) and dt_s ({} s) against the tyre's wheel-hop frequency",
+                            obj.problem.dt_s
+                        ),
+                    ));
+                }
+            }
+            if obj.problem.model == Model::Half
+                && base.roll_rms_rad.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+            {
                 return Err(Error::numerical(
                     "base design",
-                    format!(
-                        "{name} index is {v}: the model cannot run the vehicle's own curves; check the spring (its static compression under the corner load) and dt_s ({} s) against the tyre's wheel-hop frequency",
-                        obj.problem.dt_s
-                    ),
+                    format!("roll index is zero{which}: identical left and right tracks?"),
                 ));
             }
         }
-        if obj.problem.model == Model::Half && base.roll_rms_rad.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
-        {
-            return Err(Error::numerical("base design", "roll index is zero: identical left and right tracks?"));
+        let cases = std::sync::Arc::get_mut(&mut obj.cases).expect("not yet shared");
+        for (c, base) in cases.iter_mut().zip(&bases) {
+            c.base = base[0];
         }
-        obj.base = base;
+        obj.base = obj.mean_indices(&bases.iter().map(|b| b[0]).collect::<Vec<_>>());
         Ok(obj)
+    }
+
+    /// The same objective with other index weights (w1, w2, w3): the roads and base designs are
+    /// shared, not recomputed.
+    pub fn with_weights(&self, weights: [f64; 3]) -> Objective {
+        let mut problem = self.problem.clone();
+        problem.weights = weights;
+        Objective {
+            problem,
+            cases: self.cases.clone(),
+            combination: self.combination,
+            skip: self.skip,
+            base: self.base,
+        }
+    }
+
+    /// How the cases combine.
+    pub fn combination(&self) -> Combination {
+        self.combination
+    }
+
+    /// Number of case-realisation pairs.
+    pub fn case_count(&self) -> usize {
+        self.cases.len()
     }
 
     /// Fresh scratch space for one thread.
     pub fn workspace(&self) -> Workspace {
-        let n = self.road.steps - self.skip;
+        let n = self.cases[0].road.steps - self.skip;
         Workspace { weighter: FrequencyWeighter::new(Weighting::Wk, n, 1.0 / self.problem.dt_s) }
     }
 
-    /// Runs the lumped model for `scales`, keeping every output history.
+    /// Runs the lumped model for `scales` on the first case, keeping every output history.
     pub fn response(&self, scales: Scales) -> RideResponse {
         let (axle, integrator) = (self.problem.axle, self.problem.integrator);
+        let case = &self.cases[0];
         match self.problem.model {
             Model::Quarter => {
-                QuarterCar::from_vehicle(&self.vehicle, axle).with_scales(scales).simulate(&self.road, integrator)
+                QuarterCar::from_vehicle(&case.vehicle, axle).with_scales(scales).simulate(&case.road, integrator)
             }
             Model::Half => {
-                HalfCar::from_vehicle(&self.vehicle, axle).with_scales(scales).simulate(&self.road, integrator)
+                HalfCar::from_vehicle(&case.vehicle, axle).with_scales(scales).simulate(&case.road, integrator)
             }
         }
     }
 
     /// The indices of `scales` (seed section 4: time-domain run, transient dropped, Wk weighting
-    /// in the frequency domain).
+    /// in the frequency domain), averaged over the cases with their weights.
     pub fn indices(&self, scales: Scales, ws: &mut Workspace) -> Indices {
-        let [i] = self.indices_batch([scales], ws);
-        i
+        let per_case = self.case_indices(&[scales], Some(ws));
+        self.mean_indices(&per_case.iter().map(|c| c[0]).collect::<Vec<_>>())
     }
 
-    /// The indices of `B` designs run in lockstep.
-    fn indices_batch<const B: usize>(&self, scales: [Scales; B], ws: &mut Workspace) -> [Indices; B] {
+    /// The indices of every design on every case: `[case][design]`. One case runs on `ws` (or a
+    /// fresh workspace); several run in parallel, each thread on its own workspace.
+    fn case_indices(&self, designs: &[Scales], ws: Option<&mut Workspace>) -> Vec<Vec<Indices>> {
+        let run = |c: &CaseRoad, ws: &mut Workspace| -> Vec<Indices> {
+            let mut out = Vec::with_capacity(designs.len());
+            for chunk in designs.chunks(BATCH) {
+                macro_rules! run {
+                    ($b:literal) => {{
+                        let batch: [Scales; $b] = std::array::from_fn(|b| chunk[b]);
+                        out.extend(self.indices_batch(c, batch, ws));
+                    }};
+                }
+                match chunk.len() {
+                    1 => run!(1),
+                    2 => run!(2),
+                    3 => run!(3),
+                    4 => run!(4),
+                    5 => run!(5),
+                    _ => unreachable!("chunks of at most BATCH = 5 designs"),
+                }
+            }
+            out
+        };
+        if self.cases.len() == 1 {
+            let c = &self.cases[0];
+            return vec![match ws {
+                Some(ws) => run(c, ws),
+                None => run(c, &mut self.workspace()),
+            }];
+        }
+        use rayon::prelude::*;
+        self.cases.par_iter().map_init(|| self.workspace(), |ws, c| run(c, ws)).collect()
+    }
+
+    /// The indices of `B` designs run in lockstep on one case.
+    fn indices_batch<const B: usize>(&self, case: &CaseRoad, scales: [Scales; B], ws: &mut Workspace) -> [Indices; B] {
         match self.problem.model {
-            Model::Quarter => self.streamed_indices::<QuarterCar, 1, B>(scales, ws),
-            Model::Half => self.streamed_indices::<HalfCar, 2, B>(scales, ws),
+            Model::Quarter => self.streamed_indices::<QuarterCar, 1, B>(case, scales, ws),
+            Model::Half => self.streamed_indices::<HalfCar, 2, B>(case, scales, ws),
         }
     }
 
@@ -309,14 +522,17 @@ impl Objective {
     /// nothing but the body acceleration (needed whole for the weighting) is stored.
     fn streamed_indices<M: LumpedModel<W>, const W: usize, const B: usize>(
         &self,
+        case: &CaseRoad,
         scales: [Scales; B],
         ws: &mut Workspace,
     ) -> [Indices; B] {
         let skip = self.skip;
-        let base = M::from_vehicle(&self.vehicle, self.problem.axle);
+        let base = M::from_vehicle(&case.vehicle, self.problem.axle);
+        let static_load = base.static_tyre_load_n();
         let models: [M; B] = std::array::from_fn(|b| base.with_scales(scales[b]));
-        let mut acc: [IndexAccumulator<W>; B] = std::array::from_fn(|_| IndexAccumulator::new(self.road.steps - skip));
-        M::run_batch::<B>(std::array::from_fn(|b| &models[b]), &self.road, self.problem.integrator, |i, s| {
+        let mut acc: [IndexAccumulator<W>; B] =
+            std::array::from_fn(|_| IndexAccumulator::new(case.road.steps - skip, static_load));
+        M::run_batch::<B>(std::array::from_fn(|b| &models[b]), &case.road, self.problem.integrator, |i, s| {
             if i >= skip {
                 for b in 0..B {
                     acc[b].add(&s[b]);
@@ -326,25 +542,112 @@ impl Objective {
         acc.map(|a| a.indices(ws))
     }
 
-    /// Objective value of indices: eq 21 (quarter) or eq 22 (half), normalised if asked.
-    pub fn combine(&self, i: &Indices) -> f64 {
+    /// The weighted mean of per-case indices (in case order).
+    fn mean_indices(&self, per_case: &[Indices]) -> Indices {
+        let mut sum = Indices::ZERO;
+        let mut weight = 0.0;
+        for (c, i) in self.cases.iter().zip(per_case) {
+            sum.body_accel_wrms_m_s2 += c.weight * i.body_accel_wrms_m_s2;
+            sum.tyre_force_range_n += c.weight * i.tyre_force_range_n;
+            sum.roll_rms_rad += c.weight * i.roll_rms_rad;
+            sum.dynamic_load_coefficient += c.weight * i.dynamic_load_coefficient;
+            weight += c.weight;
+        }
+        Indices {
+            body_accel_wrms_m_s2: sum.body_accel_wrms_m_s2 / weight,
+            tyre_force_range_n: sum.tyre_force_range_n / weight,
+            roll_rms_rad: sum.roll_rms_rad / weight,
+            dynamic_load_coefficient: sum.dynamic_load_coefficient / weight,
+        }
+    }
+
+    /// Objective value of one case's indices: eq 21 (quarter) or eq 22 (half) with the problem's
+    /// road-holding index, normalised by `base` if asked.
+    pub fn combine_case(&self, i: &Indices, base: &Indices) -> f64 {
         let w = self.problem.weights;
         let (n1, n2, n3) = if self.problem.normalise {
-            (self.base.body_accel_wrms_m_s2, self.base.tyre_force_range_n, self.base.roll_rms_rad)
+            (base.body_accel_wrms_m_s2, base.road_holding(self.problem.road_holding), base.roll_rms_rad)
         } else {
             (1.0, 1.0, 1.0)
         };
-        let mut obj = w[0] * i.body_accel_wrms_m_s2 / n1 + w[1] * i.tyre_force_range_n / n2;
+        let mut obj = w[0] * i.body_accel_wrms_m_s2 / n1 + w[1] * i.road_holding(self.problem.road_holding) / n2;
         if self.problem.model == Model::Half {
             obj += w[2] * i.roll_rms_rad / n3;
         }
         obj
     }
 
-    /// Constraint functions g(scales) <= 0 of the manufacturability limits.
+    /// The combined objective of per-case objectives (in case order): weighted mean, or worst
+    /// case over the operating cases of their realisations' mean.
+    fn combine_cases(&self, per_case: &[f64]) -> f64 {
+        match self.combination {
+            Combination::WeightedMean => {
+                let (mut sum, mut weight) = (0.0, 0.0);
+                for (c, j) in self.cases.iter().zip(per_case) {
+                    sum += c.weight * j;
+                    weight += c.weight;
+                }
+                sum / weight
+            }
+            Combination::WorstCase => {
+                let n = self.cases.iter().map(|c| c.case).max().unwrap_or(0) + 1;
+                let mut sum = vec![0.0; n];
+                let mut count = vec![0usize; n];
+                for (c, j) in self.cases.iter().zip(per_case) {
+                    sum[c.case] += j;
+                    count[c.case] += 1;
+                }
+                sum.iter()
+                    .zip(&count)
+                    .filter(|(_, k)| **k > 0)
+                    .map(|(s, k)| s / *k as f64)
+                    .fold(f64::NEG_INFINITY, f64::max)
+            }
+        }
+    }
+
+    /// Every case's indices and objective for `scales`.
+    pub fn case_evaluations(&self, scales: Scales) -> Vec<CaseEvaluation> {
+        let per_case = self.case_indices(&[scales], None);
+        self.cases
+            .iter()
+            .zip(per_case)
+            .map(|(c, i)| CaseEvaluation {
+                case: c.case,
+                realisation: c.realisation,
+                weight: c.weight,
+                indices: i[0],
+                base: c.base,
+                objective: self.combine_case(&i[0], &c.base),
+            })
+            .collect()
+    }
+
+    /// Constraint functions g(scales) <= 0 of the manufacturability limits: each the largest
+    /// over the cases' loads.
     pub fn constraints(&self, scales: Scales) -> Vec<f64> {
+        let mut g: Vec<f64> = Vec::new();
+        let mut last: Option<&Vehicle> = None;
+        for c in self.cases.iter() {
+            if last.is_some_and(|v| *v == c.vehicle) {
+                continue;
+            }
+            last = Some(&c.vehicle);
+            let gc = self.constraints_of(&c.vehicle, scales);
+            if g.is_empty() {
+                g = gc;
+            } else {
+                for (a, b) in g.iter_mut().zip(gc) {
+                    *a = a.max(b);
+                }
+            }
+        }
+        g
+    }
+
+    fn constraints_of(&self, vehicle: &Vehicle, scales: Scales) -> Vec<f64> {
         let c = &self.problem.constraints;
-        let axle = self.vehicle.axle(self.problem.axle);
+        let axle = vehicle.axle(self.problem.axle);
         let strut = axle.strut.with_scales(scales);
         let mut g = Vec::new();
         if let Some(min) = c.min_travel_to_bump_m {
@@ -365,70 +668,66 @@ impl Objective {
         self.evaluate_many(&[scales], ws)[0]
     }
 
-    /// Evaluates designs in lockstep batches of up to [`BATCH`]; results equal single
-    /// evaluations bit for bit.
+    /// Evaluates designs, each on every case (in lockstep batches of up to [`BATCH`] designs per
+    /// case, the cases in parallel); results equal single evaluations bit for bit.
     pub fn evaluate_many(&self, designs: &[Scales], ws: &mut Workspace) -> Vec<Evaluation> {
+        let per_case = self.case_indices(designs, Some(ws));
         let mut out = Vec::with_capacity(designs.len());
-        for chunk in designs.chunks(BATCH) {
-            macro_rules! run {
-                ($b:literal) => {{
-                    let batch: [Scales; $b] = std::array::from_fn(|b| chunk[b]);
-                    for (&scales, indices) in batch.iter().zip(self.indices_batch(batch, ws)) {
-                        let violation = self.constraints(scales).into_iter().fold(0.0f64, f64::max);
-                        let i = &indices;
-                        let finite = [i.body_accel_wrms_m_s2, i.tyre_force_range_n, i.roll_rms_rad]
-                            .iter()
-                            .all(|x| x.is_finite());
-                        let (objective, failure) = if finite {
-                            (self.combine(&indices), None)
-                        } else {
-                            let nan = Indices {
-                                body_accel_wrms_m_s2: f64::NAN,
-                                tyre_force_range_n: f64::NAN,
-                                roll_rms_rad: f64::NAN,
-                            };
-                            out.push(Evaluation {
-                                scales,
-                                indices: nan,
-                                objective: FAILED_OBJECTIVE,
-                                constraint_violation: violation,
-                                failure: Some(Failure::NotSimulable),
-                            });
-                            continue;
-                        };
-                        out.push(Evaluation { scales, indices, objective, constraint_violation: violation, failure });
-                    }
-                }};
+        for (d, &scales) in designs.iter().enumerate() {
+            let violation = self.constraints(scales).into_iter().fold(0.0f64, f64::max);
+            let case_indices: Vec<Indices> = per_case.iter().map(|c| c[d]).collect();
+            let finite = case_indices.iter().all(|i| {
+                [i.body_accel_wrms_m_s2, i.tyre_force_range_n, i.roll_rms_rad, i.dynamic_load_coefficient]
+                    .iter()
+                    .all(|x| x.is_finite())
+            });
+            if !finite {
+                out.push(Evaluation {
+                    scales,
+                    indices: Indices::NAN,
+                    objective: FAILED_OBJECTIVE,
+                    constraint_violation: violation,
+                    failure: Some(Failure::NotSimulable),
+                });
+                continue;
             }
-            match chunk.len() {
-                1 => run!(1),
-                2 => run!(2),
-                3 => run!(3),
-                4 => run!(4),
-                5 => run!(5),
-                _ => unreachable!("chunks of at most BATCH = 5 designs"),
-            }
+            let objectives: Vec<f64> =
+                self.cases.iter().zip(&case_indices).map(|(c, i)| self.combine_case(i, &c.base)).collect();
+            out.push(Evaluation {
+                scales,
+                indices: self.mean_indices(&case_indices),
+                objective: self.combine_cases(&objectives),
+                constraint_violation: violation,
+                failure: None,
+            });
         }
         out
     }
 }
 
 /// The indices of one design accumulated step by step after the transient: the body
-/// acceleration record (weighted at the end), tyre-load extremes per wheel (eq 21) and the sum
-/// of squared roll angles (eq 22).
+/// acceleration record (weighted at the end), tyre-load extremes per wheel (eq 21), the sums of
+/// the tyre loads' departures from static and of their squares (the dynamic load coefficient)
+/// and the sum of squared roll angles (eq 22).
 struct IndexAccumulator<const W: usize> {
     body_accel_m_s2: Vec<f64>,
     tyre_min_n: [f64; W],
     tyre_max_n: [f64; W],
+    static_load_n: f64,
+    dynamic_sum_n: [f64; W],
+    dynamic_sq_sum_n2: [f64; W],
     roll_sq_sum: f64,
 }
 
 impl<const W: usize> IndexAccumulator<W> {
-    fn new(n: usize) -> Self {
+    fn new(n: usize, static_load_n: f64) -> Self {
         IndexAccumulator {
             body_accel_m_s2: Vec::with_capacity(n),
             tyre_min_n: [f64::INFINITY; W],
             tyre_max_n: [f64::NEG_INFINITY; W],
+            static_load_n,
+            dynamic_sum_n: [0.0; W],
+            dynamic_sq_sum_n2: [0.0; W],
             roll_sq_sum: 0.0,
         }
     }
@@ -446,6 +745,9 @@ impl<const W: usize> IndexAccumulator<W> {
             if f > self.tyre_max_n[w] {
                 self.tyre_max_n[w] = f;
             }
+            let d = f - self.static_load_n;
+            self.dynamic_sum_n[w] += d;
+            self.dynamic_sq_sum_n2[w] += d * d;
         }
         if W > 1 {
             self.roll_sq_sum += s.roll_rad * s.roll_rad;
@@ -455,10 +757,18 @@ impl<const W: usize> IndexAccumulator<W> {
     fn indices(self, ws: &mut Workspace) -> Indices {
         let n = self.body_accel_m_s2.len();
         let range_sum: f64 = (0..W).map(|w| self.tyre_max_n[w] - self.tyre_min_n[w]).sum();
+        let dlc_sum: f64 = (0..W)
+            .map(|w| {
+                let mean = self.dynamic_sum_n[w] / n as f64;
+                let variance = (self.dynamic_sq_sum_n2[w] / n as f64 - mean * mean).max(0.0);
+                variance.sqrt() / self.static_load_n
+            })
+            .sum();
         Indices {
             body_accel_wrms_m_s2: ws.weighter.weighted_rms(&self.body_accel_m_s2),
             tyre_force_range_n: range_sum / W as f64,
             roll_rms_rad: if W > 1 && n > 0 { (self.roll_sq_sum / n as f64).sqrt() } else { 0.0 },
+            dynamic_load_coefficient: if n > 0 { dlc_sum / W as f64 } else { f64::NAN },
         }
     }
 }

@@ -62,6 +62,16 @@ const FD_STEP: f64 = 1e-4;
 /// the Lagrangian Hessian and an L1 merit line search), from the base design (1, 1), with
 /// central finite-difference gradients. `progress` is called after every iterate.
 pub fn optimise(objective: &Objective, max_iterations: usize, progress: &dyn Fn(&HistoryRow)) -> Result<Optimum> {
+    optimise_from(objective, Scales::default(), max_iterations, progress)
+}
+
+/// [`optimise`] from the design `start` (its evaluation is the optimum's `initial`).
+pub fn optimise_from(
+    objective: &Objective,
+    start: Scales,
+    max_iterations: usize,
+    progress: &dyn Fn(&HistoryRow),
+) -> Result<Optimum> {
     if !(1..=MAX_ITERATIONS).contains(&max_iterations) {
         return Err(Error::input(
             "--max-iterations",
@@ -127,7 +137,8 @@ pub fn optimise(objective: &Objective, max_iterations: usize, progress: &dyn Fn(
         .collect();
     let tol = slsqp::StopTols { ftol_rel: 1e-7, xtol_abs: vec![1e-5, 1e-5], ..Default::default() };
     let bounds = [p.spring_bounds, p.damper_bounds];
-    let outcome = slsqp::minimize(func, &[1.0, 1.0], &bounds, &cons, (), max_iterations * 5, Some(tol));
+    let outcome =
+        slsqp::minimize(func, &[start.spring, start.damper], &bounds, &cons, (), max_iterations * 5, Some(tol));
     let status = match outcome {
         Ok((s, _, _)) => format!("{s:?}"),
         Err((s, _, _)) => format!("{s:?}"),
