@@ -7,4 +7,6 @@
 pub mod lumped;
 pub mod objective;
 pub mod optimise;
+pub mod robust;
 pub mod study;
+pub mod study_file;

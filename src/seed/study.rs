@@ -1,10 +1,14 @@
 //! The seed's study chain (sections 4-5): the front axle optimised on the quarter car (eq 21), the
 //! rear on the half car with its antiroll bar (eq 22), each by SLSQP from the base design and
-//! cross-checked against the brute-force grid (seed Figs 16 and 24); the optimised curves go
-//! into one [`CurvesFile`], the hand-off to the full-vehicle verification.
+//! cross-checked against the brute-force grid (seed Figs 16 and 24), over the operating cases
+//! and road realisations of a study file; then, as the file asks, the optimum's uncertainty and
+//! the Pareto fronts ([`super::robust`]). The optimised curves go into one [`CurvesFile`], the
+//! hand-off to the full-vehicle verification.
 
-use super::objective::{Model, Objective, Problem};
+use super::objective::{Model, Objective};
 use super::optimise::{GridMap, Optimum, grid, optimise};
+use super::robust::{CaseComparison, Improvement, OptimumSpread, ParetoFront};
+use super::study_file::Study as StudyFile;
 use crate::foundation::curves::{AxleCurves, CurvesFile};
 use crate::foundation::error::Result;
 use crate::foundation::progress::Progress;
@@ -24,6 +28,16 @@ pub struct AxleStudy {
     /// SLSQP's optimum lies within one grid cell of the grid's best cell and is no worse than it
     /// (to 0.1 %).
     pub agrees_with_grid: bool,
+    /// The base design's and the optimum's indices per operating case, over the realisations.
+    pub cases: Vec<CaseComparison>,
+    /// The improvement over the base design, paired on the study's own realisations.
+    pub improvement: Improvement,
+    /// The improvement on fresh realisations the optimisation never saw, when asked.
+    pub held_out: Option<Improvement>,
+    /// The optimum re-optimised on each realisation alone, when asked.
+    pub spread: Option<OptimumSpread>,
+    /// The comfort / road-holding front, when asked.
+    pub pareto: Option<ParetoFront>,
 }
 
 impl AxleStudy {
@@ -86,20 +100,71 @@ pub fn agrees_with_grid(objective: &Objective, opt: &Optimum, map: &GridMap) -> 
     within_cell && opt.best.objective <= map.best.objective * (1.0 + 1e-3)
 }
 
-/// Runs the chain on `vehicle`: `problems` (the quarter car's, then the half car's), each by
-/// SLSQP and on an `n` x `n` grid.
-pub fn run(vehicle: &Vehicle, problems: [Problem; 2], n: usize, progress: &Progress) -> Result<Study> {
-    super::optimise::check_grid_n(n)?;
+/// Runs the chain of `study` (front on the quarter car, rear on the half car): SLSQP over every
+/// case and realisation, the grid cross-check, the per-case table and paired improvement, and the
+/// uncertainty and Pareto steps the file asks for.
+pub fn run(study: &StudyFile, progress: &Progress) -> Result<Study> {
+    let vehicle = &study.vehicle;
+    let s = &study.spec;
     let mut curves = CurvesFile { vehicle: vehicle.path.display().to_string(), ..Default::default() };
     let mut axles = Vec::new();
-    for problem in problems {
-        let axle = problem.axle;
-        let objective = Objective::new(vehicle, problem)?;
-        let optimum = slsqp(&objective, STUDY_MAX_ITERATIONS, &format!("{} SLSQP", axle.name()), progress)?;
-        let grid = grid_map(&objective, n, &format!("{} grid", axle.name()), progress)?;
+    let profiles = study.profiles(0..s.realisations);
+    let held_out_n = s.uncertainty.as_ref().map_or(0, |u| u.held_out_realisations);
+    let held_out_range = s.realisations..s.realisations + held_out_n;
+    let held_out_profiles = if held_out_n > 0 { study.profiles(held_out_range.clone()) } else { Vec::new() };
+    for model in [Model::Quarter, Model::Half] {
+        let axle = model.default_axle();
+        let name = axle.name();
+        let objective = study.objective(model, 0..s.realisations, &profiles)?;
+        let optimum = slsqp(&objective, STUDY_MAX_ITERATIONS, &format!("{name} SLSQP"), progress)?;
+        let grid = grid_map(&objective, s.grid_n, &format!("{name} grid"), progress)?;
         curves.set(axle, axle_curves(vehicle, &objective, &optimum));
         let agrees_with_grid = agrees_with_grid(&objective, &optimum, &grid);
-        axles.push(AxleStudy { objective, optimum, grid, agrees_with_grid });
+        let best = optimum.best.scales;
+        let cases = super::robust::case_table(&objective, best);
+        let improvement = super::robust::improvement(&objective, best);
+        let held_out = if held_out_n > 0 {
+            let o = study.objective(model, held_out_range.clone(), &held_out_profiles)?;
+            Some(super::robust::improvement(&o, best))
+        } else {
+            None
+        };
+        let spread = match &s.uncertainty {
+            Some(u) if u.reoptimise && s.realisations > 1 => {
+                let bar = progress.bar(s.realisations as u64, &format!("{name} optimum per realisation"));
+                let per: Vec<Objective> = (0..s.realisations)
+                    .map(|k| {
+                        let one: Vec<Vec<_>> = profiles.iter().map(|p| vec![p[k].clone()]).collect();
+                        study.objective(model, k..k + 1, &one)
+                    })
+                    .collect::<Result<_>>()?;
+                let sp = super::robust::optimum_spread(&per, STUDY_MAX_ITERATIONS, &|| bar.inc(1))?;
+                bar.finish_and_clear();
+                Some(sp)
+            }
+            _ => None,
+        };
+        let pareto = match &s.pareto {
+            Some(p) => {
+                let bar = progress.bar(p.points as u64, &format!("{name} Pareto front"));
+                let front =
+                    super::robust::pareto_front(&objective, p.points, best, STUDY_MAX_ITERATIONS, &|| bar.inc(1))?;
+                bar.finish_and_clear();
+                Some(front)
+            }
+            None => None,
+        };
+        axles.push(AxleStudy {
+            objective,
+            optimum,
+            grid,
+            agrees_with_grid,
+            cases,
+            improvement,
+            held_out,
+            spread,
+            pareto,
+        });
     }
     Ok(Study { axles, curves })
 }
