@@ -190,20 +190,25 @@ pub struct GridArgs {
 /// Arguments of `ridelab study`.
 #[derive(Debug, clap::Args)]
 pub struct StudyArgs {
+    /// Study file: operating cases, realisations, objective (`studies/seed-2013.toml` is the
+    /// seed's single case).
+    #[arg(long, default_value = "studies/van.toml")]
+    study: PathBuf,
+    /// Vehicle file instead of the study file's.
+    #[arg(long)]
+    vehicle: Option<PathBuf>,
     /// Output directory.
     #[arg(long, default_value = "study")]
     out: PathBuf,
-    /// Grid points per axis of the cross-check maps (2 to 201).
-    #[arg(long, default_value_t = 41)]
-    n: usize,
+    /// Grid points per axis of the cross-check maps (2 to 201) instead of the study file's.
+    #[arg(long)]
+    n: Option<usize>,
     /// Road realisations of each rough-road verification manoeuvre (1 to 20).
     #[arg(long, default_value_t = ridelab::verification::procedure::compare::DEFAULT_REALISATIONS)]
     realisations: usize,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
-    #[command(flatten)]
-    problem: ProblemArgs,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -314,35 +319,30 @@ pub fn run_grid(a: GridArgs) -> Result<()> {
 }
 
 pub fn run_study(a: StudyArgs) -> Result<()> {
-    let problems = [a.problem.problem(Model::Quarter, None)?, a.problem.problem(Model::Half, None)?];
-    let r =
-        ridelab::pipeline::study::study(&a.problem.vehicle, problems, a.n, a.realisations, &a.out, &progress(a.json))?;
+    let r = ridelab::pipeline::study::study(
+        &a.study,
+        a.vehicle.as_deref(),
+        a.n,
+        a.realisations,
+        &a.out,
+        &progress(a.json),
+    )?;
     if a.json {
         super::print_json(&r.summary);
         return Ok(());
     }
-    for axle in &r.study.axles {
-        let (model, opt, map) = (axle.model(), &axle.optimum, &axle.grid);
-        println!(
-            "{} axle ({} car), SLSQP {} in {} iterations / {} evaluations",
-            axle.axle().name(),
-            model.name(),
-            opt.status,
-            opt.iterations,
-            opt.evaluations
-        );
-        println!("  base       {}", describe(model, &opt.initial));
-        println!("  optimised  {}", describe(model, &opt.best));
-        println!("  grid best  {}  ({} x {})", describe(model, &map.best), a.n, a.n);
-        println!(
-            "  SLSQP {} the grid's best cell",
-            if axle.agrees_with_grid { "agrees with" } else { "DISAGREES with" }
-        );
+    for line in ridelab::report::study::terminal_lines(&r.file, &r.study) {
+        println!("{line}");
     }
     if let Some(comparisons) = &r.comparisons {
         super::print_comparisons(comparisons);
         println!("wrote {}", a.out.join("verify/report.md").display());
     }
-    println!("wrote {} and {}", a.out.join("optimised.toml").display(), a.out.join("summary.json").display());
+    println!(
+        "wrote {}, {} and {}",
+        a.out.join("report.md").display(),
+        a.out.join("optimised.toml").display(),
+        a.out.join("summary.json").display()
+    );
     Ok(())
 }

@@ -40,7 +40,7 @@ pub fn optimise(
     if record {
         let model = objective.problem.model;
         let path = staged.path().join("recording.rrd");
-        write_history_recording(&path, "ridelab optimise", model, Some(&optimum), None)?;
+        write_history_recording(&path, "ridelab optimise", model, Some(&optimum), None, None)?;
     }
     staged.commit()?;
     Ok(Optimisation { vehicle, objective, optimum })
@@ -63,7 +63,7 @@ pub fn grid(
     write_grid(staged.path(), &map, None)?;
     if record {
         let model = objective.problem.model;
-        write_history_recording(&staged.path().join("recording.rrd"), "ridelab grid", model, None, Some(&map))?;
+        write_history_recording(&staged.path().join("recording.rrd"), "ridelab grid", model, None, Some(&map), None)?;
     }
     staged.commit()?;
     Ok((objective, map))

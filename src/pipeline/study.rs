@@ -1,19 +1,21 @@
-//! `ridelab study`: the seed's chain on a vehicle (front on the quarter car, rear on the half
-//! car, each by SLSQP with its grid cross-check), its outputs, and the verification of the
-//! optimised curves in the full vehicle (seed section 5.3) when the vehicle file describes one.
+//! `ridelab study`: the seed's chain over a study file's cases (front on the quarter car, rear on
+//! the half car, each by SLSQP with its grid cross-check, the optimum's uncertainty and the
+//! Pareto fronts), its outputs, and the verification of the optimised curves in the full vehicle
+//! (seed section 5.3) when the vehicle file describes one.
 
 use crate::foundation::error::Result;
 use crate::foundation::io::{StagedDir, write_text};
 use crate::foundation::progress::Progress;
-use crate::foundation::vehicle::Vehicle;
 use crate::report::study::{axle_json, write_study};
-use crate::seed::objective::Problem;
 use crate::seed::study::Study;
+use crate::seed::study_file::Study as StudyFile;
 use crate::verification::procedure::compare::{Comparison, compare, default_manoeuvres};
 use std::path::Path;
 
 /// What the study gave.
 pub struct StudyReport {
+    /// The study file.
+    pub file: StudyFile,
     /// Both axles and the curves.
     pub study: Study,
     /// The verification, when the vehicle has full-vehicle data.
@@ -22,22 +24,32 @@ pub struct StudyReport {
     pub summary: serde_json::Value,
 }
 
-/// Runs the study of the vehicle file `vehicle_path` on `problems` (quarter car, half car) with
-/// `n` x `n` grids and verification on `realisations` road realisations, writing everything into
-/// `out` (staged: complete or not at all).
+/// Runs the study file `study_path` (its vehicle replaced by `vehicle_override`, its grid by
+/// `grid_n`, when given), with the verification manoeuvres on `realisations` road realisations,
+/// writing everything into `out` (staged: complete or not at all).
 pub fn study(
-    vehicle_path: &Path,
-    problems: [Problem; 2],
-    n: usize,
+    study_path: &Path,
+    vehicle_override: Option<&Path>,
+    grid_n: Option<usize>,
     realisations: usize,
     out: &Path,
     progress: &Progress,
 ) -> Result<StudyReport> {
-    let vehicle = Vehicle::load(vehicle_path)?;
-    let study = crate::seed::study::run(&vehicle, problems, n, progress)?;
+    if let Some(n) = grid_n {
+        crate::seed::optimise::check_grid_n(n)?;
+    }
+    crate::verification::procedure::compare::check_realisations(realisations)?;
+    let mut file = StudyFile::load(study_path, vehicle_override)?;
+    if let Some(n) = grid_n {
+        file.spec.grid_n = n;
+    }
+    let vehicle = file.vehicle.clone();
+    let vehicle_path = vehicle.path.clone();
+    let vehicle_path = vehicle_path.as_path();
+    let study = crate::seed::study::run(&file, progress)?;
     let staged = StagedDir::new(out)?;
     let dir = staged.path();
-    write_study(dir, &vehicle, &study)?;
+    write_study(dir, &file, &study)?;
     let mut summary = serde_json::Map::new();
     for a in &study.axles {
         summary.insert(a.axle().name().to_string(), axle_json(a));
@@ -77,5 +89,5 @@ pub fn study(
     let summary = serde_json::Value::Object(summary);
     write_text(&dir.join("summary.json"), &serde_json::to_string_pretty(&summary).expect("JSON"))?;
     staged.commit()?;
-    Ok(StudyReport { study, comparisons, summary })
+    Ok(StudyReport { file, study, comparisons, summary })
 }

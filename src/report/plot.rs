@@ -135,6 +135,75 @@ pub fn line_plot_marked(
     crate::foundation::io::write_text(path, &svg)
 }
 
+/// A trade-off figure: `points` as hollow circles, the `front` (in order) as a line through
+/// filled circles, and `marks` as labelled crosses (the base design, the chosen optimum).
+pub fn front_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    points: &[(f64, f64)],
+    front: &[(f64, f64)],
+    marks: &[(&str, f64, f64)],
+) -> Result<()> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 640)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+        let all = || points.iter().chain(front).copied().chain(marks.iter().map(|m| (m.1, m.2)));
+        let (x0, x1) = bounds(all().map(|p| p.0), false);
+        let (y0, y1) = bounds(all().map(|p| p.1), false);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(75)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| plot_error(path, e))?;
+        chart
+            .configure_mesh()
+            .max_light_lines(5)
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
+            .draw()
+            .map_err(|e| plot_error(path, e))?;
+        let grey = RGBColor(120, 120, 120);
+        chart
+            .draw_series(points.iter().map(|&p| Circle::new(p, 5, grey.stroke_width(1))))
+            .map_err(|e| plot_error(path, e))?
+            .label("weight-sweep optimum")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, grey.stroke_width(1)));
+        let blue = PALETTE[0];
+        chart
+            .draw_series(LineSeries::new(front.iter().copied(), blue.stroke_width(2)))
+            .map_err(|e| plot_error(path, e))?;
+        chart
+            .draw_series(front.iter().map(|&p| Circle::new(p, 5, blue.filled())))
+            .map_err(|e| plot_error(path, e))?
+            .label("Pareto front (non-dominated)")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, blue.filled()));
+        for (k, (label, mx, my)) in marks.iter().enumerate() {
+            let colour = [BLACK, RED][k % 2];
+            chart
+                .draw_series(std::iter::once(Cross::new((*mx, *my), 9, colour.stroke_width(3))))
+                .map_err(|e| plot_error(path, e))?
+                .label(*label)
+                .legend(move |(px, py)| Cross::new((px + 10, py), 6, colour.stroke_width(3)));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| plot_error(path, e))?;
+        root.present().map_err(|e| plot_error(path, e))?;
+    }
+    crate::foundation::io::write_text(path, &svg)
+}
+
 /// The band the PSD figures show (Hz): the body modes at 1-2 Hz to the wheel hop near 10 Hz and
 /// the ISO 2631-1 range, without the empty decades up to the 500 Hz Nyquist frequency.
 pub const PSD_BAND_HZ: (f64, f64) = (0.5, 50.0);

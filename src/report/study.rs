@@ -10,7 +10,10 @@ use crate::report::plot::{Axes, Series, heat_map, line_plot};
 use crate::report::recording::write_history_recording;
 use crate::seed::objective::{Evaluation, Model, Objective};
 use crate::seed::optimise::{GridMap, Optimum};
+use crate::seed::robust::{CaseComparison, Improvement, ParetoFront};
 use crate::seed::study::{AxleStudy, Study, axle_curves};
+use crate::seed::study_file::Study as StudyFile;
+use std::fmt::Write as _;
 use std::path::Path;
 
 /// Writes `history.csv` and the progress figures of an SLSQP run into `dir`.
@@ -215,28 +218,374 @@ pub fn optimum_json(o: &Optimum) -> serde_json::Value {
     })
 }
 
-/// The summary of one axle of a study: its optimum, the grid's best cell and their agreement.
+/// The summary of one axle of a study: its optimum, the grid's best cell and their agreement,
+/// the paired improvement (own and held-out roads), the optimum's spread and the Pareto front.
 pub fn axle_json(a: &AxleStudy) -> serde_json::Value {
     let mut j = optimum_json(&a.optimum);
     j["grid_best"] = serde_json::json!({ "scales": a.grid.best.scales, "objective": a.grid.best.objective });
     j["agrees_with_grid"] = serde_json::json!(a.agrees_with_grid);
+    j["case_realisations"] = serde_json::json!(a.objective.case_count());
+    j["improvement"] = improvement_json(&a.improvement);
+    if let Some(h) = &a.held_out {
+        j["improvement_held_out"] = improvement_json(h);
+    }
+    if let Some(s) = &a.spread {
+        j["optimum_spread"] = serde_json::json!({
+            "spring": s.spring, "damper": s.damper,
+            "optima": s.optima.iter().map(|e| e.scales).collect::<Vec<_>>(),
+        });
+    }
+    if let Some(p) = &a.pareto {
+        j["pareto"] = serde_json::json!({
+            "points": p.points.len(),
+            "non_dominated": p.front().len(),
+            "optimum": { "comfort": p.optimum.0, "road_holding": p.optimum.1 },
+        });
+    }
     j
 }
 
-/// Writes the study's per-axle outputs into `out/<axle>/` (`optimised.toml` of the axle,
-/// `history.csv`, `grid.csv`, figures, `recording.rrd`) and the combined `out/optimised.toml`.
-pub fn write_study(out: &Path, vehicle: &Vehicle, study: &Study) -> Result<()> {
+fn improvement_json(i: &Improvement) -> serde_json::Value {
+    serde_json::json!({
+        "realisations": i.realisations,
+        "objective_reduction": i.objective_reduction,
+        "objective_reduction_pct": i.objective_reduction_pct,
+        "body_accel_change_pct": i.body_accel_change_pct,
+        "road_holding_change_pct": i.road_holding_change_pct,
+        "roll_change_pct": i.roll_change_pct,
+        "significant": i.significant(),
+        "verdict": i.verdict(),
+    })
+}
+
+/// A CSV text cell, quoted when it holds a comma or a quote.
+fn cell(s: &str) -> String {
+    if s.contains(',') || s.contains('"') { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
+}
+
+/// A number cell: empty when not finite.
+fn num(v: f64) -> String {
+    if v.is_finite() { format!("{v}") } else { String::new() }
+}
+
+/// `cases.csv` of one axle: per operating case, the base design's and the optimum's indices,
+/// each as the mean and the half-width of its 95 % interval over the realisations.
+fn cases_csv(file: &StudyFile, rows: &[CaseComparison]) -> String {
+    let mut s = String::from("case,name,road,speed_kmh,load_case,weight,realisations");
+    let indices =
+        ["body_accel_wrms_m_s2", "dynamic_load_coefficient", "tyre_force_range_n", "roll_rms_rad", "objective"];
+    for design in ["base", "optimum"] {
+        for i in indices {
+            let _ = write!(s, ",{design}_{i},{design}_{i}_ci95");
+        }
+    }
+    s.push('\n');
+    for r in rows {
+        let c = &file.cases[r.case];
+        let _ = write!(
+            s,
+            "{},{},{},{},{},{},{}",
+            r.case + 1,
+            cell(&c.name),
+            cell(&file.road_names[c.road]),
+            num(c.speed_m_s * 3.6),
+            cell(c.load_case.as_deref().unwrap_or("as built")),
+            num(c.weight),
+            r.base.objective.n
+        );
+        for d in [&r.base, &r.design] {
+            for m in
+                [d.body_accel_wrms_m_s2, d.dynamic_load_coefficient, d.tyre_force_range_n, d.roll_rms_rad, d.objective]
+            {
+                let _ = write!(s, ",{},{}", num(m.mean), num(m.half_width));
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// `pareto.csv`: every weight-sweep point of both axles.
+fn pareto_csv(study: &Study) -> String {
+    let mut s = String::from(
+        "axle,alpha,spring_scale,damper_scale,comfort_rel,road_holding_rel,body_accel_wrms_m_s2,dynamic_load_coefficient,tyre_force_range_n,roll_rms_rad,non_dominated\n",
+    );
+    for a in &study.axles {
+        let Some(p) = &a.pareto else { continue };
+        for q in &p.points {
+            let e = &q.evaluation;
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{},{},{}",
+                a.axle().name(),
+                num(q.alpha),
+                num(e.scales.spring),
+                num(e.scales.damper),
+                num(q.comfort),
+                num(q.road_holding),
+                num(e.indices.body_accel_wrms_m_s2),
+                num(e.indices.dynamic_load_coefficient),
+                num(e.indices.tyre_force_range_n),
+                num(e.indices.roll_rms_rad),
+                q.non_dominated
+            );
+        }
+    }
+    s
+}
+
+/// A road-holding index's name in words.
+fn road_holding_words(r: crate::seed::objective::RoadHolding) -> &'static str {
+    match r {
+        crate::seed::objective::RoadHolding::TyreForceRange => "tyre-force range",
+        crate::seed::objective::RoadHolding::DynamicLoadCoefficient => "dynamic load coefficient",
+    }
+}
+
+/// A combination rule in words.
+fn combination_words(c: crate::seed::objective::Combination) -> &'static str {
+    match c {
+        crate::seed::objective::Combination::WeightedMean => "weighted mean",
+        crate::seed::objective::Combination::WorstCase => "worst case",
+    }
+}
+
+/// The road-holding index of an axle's objective in words.
+fn holding_words(a: &AxleStudy) -> &'static str {
+    road_holding_words(a.objective.problem.road_holding)
+}
+
+/// `pareto.svg` of one axle: comfort against road holding, both relative to the base design.
+fn write_pareto_figure(dir: &Path, a: &AxleStudy, p: &ParetoFront) -> Result<()> {
+    let pts: Vec<(f64, f64)> = p.points.iter().map(|q| (q.comfort, q.road_holding)).collect();
+    let mut front: Vec<(f64, f64)> = p.front().iter().map(|q| (q.comfort, q.road_holding)).collect();
+    front.sort_by(|x, y| x.0.total_cmp(&y.0));
+    crate::report::plot::front_plot(
+        &dir.join("pareto.svg"),
+        &format!(
+            "{} axle: comfort against road holding ({} cases x realisations)",
+            a.axle().name(),
+            a.objective.case_count()
+        ),
+        "Wk-weighted body acceleration / base design",
+        &format!("{} / base design", holding_words(a)),
+        &pts,
+        &front,
+        &[("base design", 1.0, 1.0), ("study optimum", p.optimum.0, p.optimum.1)],
+    )
+}
+
+/// Writes the study's outputs: per axle `out/<axle>/` (`optimised.toml` of the axle,
+/// `history.csv`, `grid.csv`, `cases.csv`, figures, `pareto.svg`, `recording.rrd`), and
+/// `out/optimised.toml`, `out/pareto.csv` and the study report `out/report.md`.
+pub fn write_study(out: &Path, file: &StudyFile, study: &Study) -> Result<()> {
+    let vehicle = &file.vehicle;
     for a in &study.axles {
         let dir = out.join(a.axle().name());
         write_optimisation(&dir, vehicle, &a.objective, &a.optimum)?;
         write_grid(&dir, &a.grid, Some(&a.optimum))?;
+        write_text(&dir.join("cases.csv"), &cases_csv(file, &a.cases))?;
+        if let Some(p) = &a.pareto {
+            write_pareto_figure(&dir, a, p)?;
+        }
         write_history_recording(
             &dir.join("recording.rrd"),
             "ridelab study",
             a.model(),
             Some(&a.optimum),
             Some(&a.grid),
+            a.pareto.as_ref(),
         )?;
     }
+    if study.axles.iter().any(|a| a.pareto.is_some()) {
+        write_text(&out.join("pareto.csv"), &pareto_csv(study))?;
+    }
+    write_text(&out.join("report.md"), &study_report(file, study))?;
     study.curves.save(&out.join("optimised.toml"))
+}
+
+/// A scale's spread in words.
+fn spread_text(s: &crate::foundation::statistics::Spread) -> String {
+    format!("{:.3} to {:.3} (mean {:.3}, sd {:.3})", s.min, s.max, s.mean, s.std_dev)
+}
+
+/// What the terminal shows of a study, per axle: the optimum with its spread, the improvement
+/// with its confidence interval, the Pareto front's size.
+pub fn terminal_lines(file: &StudyFile, study: &Study) -> Vec<String> {
+    let s = &file.spec;
+    let mut out = vec![format!(
+        "{}: {} cases x {} road realisations, {} s records, {} of the objectives, road holding by the {}",
+        s.name,
+        file.cases.len(),
+        s.realisations,
+        s.duration_s,
+        combination_words(s.combine),
+        road_holding_words(s.road_holding)
+    )];
+    for a in &study.axles {
+        let (model, opt, map) = (a.model(), &a.optimum, &a.grid);
+        out.push(format!(
+            "{} axle ({} car), SLSQP {} in {} iterations / {} evaluations",
+            a.axle().name(),
+            model.name(),
+            opt.status,
+            opt.iterations,
+            opt.evaluations
+        ));
+        out.push(format!("  base       {}", describe(model, &opt.initial)));
+        out.push(format!("  optimised  {}", describe(model, &opt.best)));
+        out.push(format!("  grid best  {}  ({} x {})", describe(model, &map.best), map.n, map.n));
+        out.push(format!(
+            "  SLSQP {} the grid's best cell",
+            if a.agrees_with_grid { "agrees with" } else { "DISAGREES with" }
+        ));
+        if let Some(sp) = &a.spread {
+            out.push(format!(
+                "  optimum per realisation ({}): spring {}, damper {}",
+                sp.optima.len(),
+                spread_text(&sp.spring),
+                spread_text(&sp.damper)
+            ));
+        }
+        out.push(format!("  improvement on the study's roads: {}", a.improvement.verdict()));
+        if let Some(h) = &a.held_out {
+            out.push(format!("  improvement on {} held-out roads: {}", h.realisations.len(), h.verdict()));
+        }
+        if let Some(p) = &a.pareto {
+            out.push(format!(
+                "  Pareto front: {} of {} weight-sweep optima non-dominated (comfort against {})",
+                p.front().len(),
+                p.points.len(),
+                holding_words(a)
+            ));
+        }
+    }
+    out
+}
+
+/// `mean ± half-width` of a percentage.
+fn pct(m: &crate::foundation::statistics::MeanInterval) -> String {
+    if m.half_width.is_finite() {
+        format!("{:+.2} % ± {:.2} %", m.mean, m.half_width)
+    } else {
+        format!("{:+.2} %", m.mean)
+    }
+}
+
+/// The study report `report.md`.
+pub fn study_report(file: &StudyFile, study: &Study) -> String {
+    let s = &file.spec;
+    let mut r = String::new();
+    let _ = writeln!(r, "# {}\n", s.name);
+    if !s.description.is_empty() {
+        let _ = writeln!(r, "{}\n", s.description.trim());
+    }
+    let n_cases = file.cases.len();
+    let seeds = if s.realisations == 1 {
+        format!("seed {}", s.seed)
+    } else {
+        format!("seeds {} to {}", s.seed, s.seed + s.realisations as u64 - 1)
+    };
+    let _ = writeln!(
+        r,
+        "Study file `{}`, vehicle `{}`. {} operating case{} (roads x speeds x loads), each on {} road realisation{} ({seeds}), {} s records with the first {} s dropped. Every design drives over the same road samples (common random numbers), so the differences between designs below are not road noise. Objective: the {} over the cases of eqs 21-22 with weights {:?} and the {} as the road-holding index, each index divided by the base design's on the same case and road.\n",
+        file.path.display(),
+        file.vehicle.path.display(),
+        n_cases,
+        if n_cases == 1 { "" } else { "s" },
+        s.realisations,
+        if s.realisations == 1 { "" } else { "s" },
+        s.duration_s,
+        s.transient_s,
+        combination_words(s.combine),
+        s.weights,
+        road_holding_words(s.road_holding)
+    );
+    for a in &study.axles {
+        let name = a.axle().name();
+        let (b, o) = (&a.optimum.initial, &a.optimum.best);
+        let _ = writeln!(r, "## {} axle ({} car)\n", name, a.model().name());
+        let _ = writeln!(
+            r,
+            "Optimum: spring scale {:.3}, damper scale {:.3}, objective {:.4} (base design {:.4}); SLSQP {} after {} iterations; the {} x {} grid's best cell is spring {:.3}, damper {:.3} ({}).\n",
+            o.scales.spring,
+            o.scales.damper,
+            o.objective,
+            b.objective,
+            a.optimum.status,
+            a.optimum.iterations,
+            a.grid.n,
+            a.grid.n,
+            a.grid.best.scales.spring,
+            a.grid.best.scales.damper,
+            if a.agrees_with_grid { "SLSQP agrees" } else { "SLSQP DISAGREES" }
+        );
+        if let Some(sp) = &a.spread {
+            let _ = writeln!(
+                r,
+                "**How far the optimum moves with the roads.** Re-optimised on each of the {} realisations alone (all cases), the optimal spring scale spans {} and the damper scale {}.\n",
+                sp.optima.len(),
+                spread_text(&sp.spring),
+                spread_text(&sp.damper)
+            );
+        }
+        let imp = |r: &mut String, label: &str, i: &Improvement| {
+            let _ = writeln!(r, "**Improvement {label}.** {}.", i.verdict());
+            let _ = writeln!(
+                r,
+                "Paired changes of the optimum against the base design (mean ± 95 % CI over {} realisations): objective {}, Wk-weighted body acceleration {}, {} {}{}.\n",
+                i.realisations.len(),
+                pct(&crate::foundation::statistics::MeanInterval {
+                    mean: -i.objective_reduction_pct.mean,
+                    ..i.objective_reduction_pct
+                }),
+                pct(&i.body_accel_change_pct),
+                holding_words(a),
+                pct(&i.road_holding_change_pct),
+                if a.model() == crate::seed::objective::Model::Half {
+                    format!(", roll RMS {}", pct(&i.roll_change_pct))
+                } else {
+                    String::new()
+                }
+            );
+        };
+        imp(&mut r, "on the study's roads", &a.improvement);
+        if let Some(h) = &a.held_out {
+            imp(&mut r, &format!("on {} held-out roads the optimisation never saw", h.realisations.len()), h);
+        }
+        if let Some(p) = &a.pareto {
+            let _ = writeln!(
+                r,
+                "**Trade-off.** A weight sweep over SLSQP ({} points) gives {} non-dominated designs of comfort against {} (`pareto.csv`, `{name}/pareto.svg`); the study optimum sits at comfort {:.3}, road holding {:.3} relative to the base design.\n",
+                p.points.len(),
+                p.front().len(),
+                holding_words(a),
+                p.optimum.0,
+                p.optimum.1
+            );
+        }
+        let _ = writeln!(r, "Per case (mean ± 95 % CI over the realisations; `{name}/cases.csv`):\n");
+        let _ = writeln!(
+            r,
+            "| case | weight | base a_w (m/s²) | optimum a_w (m/s²) | base DLC | optimum DLC | base range (N) | optimum range (N) |"
+        );
+        let _ = writeln!(r, "|---|---|---|---|---|---|---|---|");
+        for c in &a.cases {
+            let oc = &file.cases[c.case];
+            let _ = writeln!(
+                r,
+                "| {} | {:.3} | {} | {} | {} | {} | {} | {} |",
+                oc.name,
+                oc.weight,
+                c.base.body_accel_wrms_m_s2.text(3),
+                c.design.body_accel_wrms_m_s2.text(3),
+                c.base.dynamic_load_coefficient.text(4),
+                c.design.dynamic_load_coefficient.text(4),
+                c.base.tyre_force_range_n.text(0),
+                c.design.tyre_force_range_n.text(0)
+            );
+        }
+        r.push('\n');
+    }
+    r
 }

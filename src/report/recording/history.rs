@@ -5,6 +5,7 @@ use super::{Layout, Recording, ViewProperties, rr_error};
 use crate::foundation::error::{Error, Result};
 use crate::seed::objective::{Evaluation, Model};
 use crate::seed::optimise::{GridMap, HistoryRow, Optimum};
+use crate::seed::robust::ParetoFront;
 use std::path::Path;
 
 /// Sequence timeline of history recordings: `HistoryRow::evaluation` (as in `history.csv`).
@@ -68,7 +69,7 @@ fn plane(e: &Evaluation) -> [f32; 2] {
 /// The default blueprint of a history recording: time series of the objective, the indices and
 /// the scales on the left; the (spring scale, damper scale) plane, the objective map and a
 /// summary as tabs on the right.
-fn history_blueprint(model: Model, optimum: bool, grid: bool) -> Layout {
+fn history_blueprint(model: Model, optimum: bool, grid: bool, pareto: bool) -> Layout {
     use rerun::blueprint::components::PanelState;
     use rerun::blueprint::{
         Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial2DView, Tabs, TensorView,
@@ -97,9 +98,19 @@ fn history_blueprint(model: Model, optimum: bool, grid: bool) -> Layout {
                 "/optimise/current",
                 "/optimise/base/**",
                 "/optimise/best/**",
+                "/pareto/designs",
             ])
             .into(),
     ];
+    if pareto {
+        right.push(
+            Spatial2DView::new(
+                "Pareto front: comfort / base (x) against road holding / base (y, down); blue front, grey sweep, black base, red optimum",
+            )
+            .with_origin("/pareto/objectives")
+            .into(),
+        );
+    }
     if grid {
         right
             .push(TensorView::new("objective map (damper scale x spring scale)").with_origin("/grid/objective").into());
@@ -142,10 +153,11 @@ pub fn write_history_recording(
     model: Model,
     optimum: Option<&Optimum>,
     map: Option<&GridMap>,
+    pareto: Option<&ParetoFront>,
 ) -> Result<()> {
     // Active as well as default: see `Recording::send_blueprint`.
     let rec = Recording::open(path, rerun::RecordingStreamBuilder::new(application_id))?;
-    rec.send_blueprint(&history_blueprint(model, optimum.is_some(), map.is_some()))?;
+    rec.send_blueprint(&history_blueprint(model, optimum.is_some(), map.is_some(), pareto.is_some()))?;
     // Over a grid map the markers' labels go in a column right of it, on the white background,
     // each joined to its marker by a thin line: over the map's dark cells they were unreadable.
     // The labels are centred on their points: a column 30 % of the map's width right of it
@@ -321,6 +333,67 @@ impl Recording {
         .map_err(self.fail())?;
         let label = format!("grid best, I = {:.5}", map.best.objective);
         self.log_marker("grid/best", plane(&map.best), GRID_BEST_COLOUR, &label, 2.0 * LABEL_OFFSET, label_column)
+    }
+
+    /// Logs a Pareto sweep under `pareto/`: in the objective plane (`pareto/objectives`, comfort
+    /// and road holding relative to the base design) every sweep optimum, the front as a line,
+    /// the base design and the study optimum; in the design plane the front's designs.
+    pub fn log_pareto(&self, p: &ParetoFront) -> Result<()> {
+        let rec = &self.rec;
+        let xy = |q: &crate::seed::robust::ParetoPoint| [q.comfort as f32, q.road_holding as f32];
+        let mut front: Vec<&crate::seed::robust::ParetoPoint> = p.front();
+        front.sort_by(|a, b| a.comfort.total_cmp(&b.comfort));
+        let blue = colour(crate::report::plot::palette_rgb(0));
+        rec.log_static(
+            "pareto/objectives/sweep",
+            &rerun::Points2D::new(p.points.iter().map(xy))
+                .with_colors([colour([150, 150, 150])])
+                .with_radii([rerun::Radius::new_ui_points(4.0)])
+                .with_labels(p.points.iter().map(|q| {
+                    format!(
+                        "alpha {:.2}: spring {:.3}, damper {:.3}",
+                        q.alpha, q.evaluation.scales.spring, q.evaluation.scales.damper
+                    )
+                }))
+                .with_show_labels(false),
+        )
+        .map_err(self.fail())?;
+        rec.log_static(
+            "pareto/objectives/front",
+            &rerun::LineStrips2D::new([front.iter().map(|q| xy(q)).collect::<Vec<_>>()])
+                .with_colors([blue])
+                .with_radii([rerun::Radius::new_ui_points(1.5)]),
+        )
+        .map_err(self.fail())?;
+        for (entity, at, c, label) in [
+            ("pareto/objectives/base", [1.0f32, 1.0f32], [0, 0, 0], "base design".to_string()),
+            (
+                "pareto/objectives/optimum",
+                [p.optimum.0 as f32, p.optimum.1 as f32],
+                [230, 30, 30],
+                "study optimum".to_string(),
+            ),
+        ] {
+            rec.log_static(
+                entity,
+                &rerun::Points2D::new([at])
+                    .with_colors([colour(c)])
+                    .with_radii([rerun::Radius::new_ui_points(6.0)])
+                    .with_labels([label])
+                    .with_show_labels(true),
+            )
+            .map_err(self.fail())?;
+        }
+        rec.log_static(
+            "pareto/designs",
+            &rerun::Points2D::new(front.iter().map(|q| plane(&q.evaluation)))
+                .with_colors([blue])
+                .with_radii([rerun::Radius::new_ui_points(4.0)])
+                .with_labels(front.iter().map(|q| format!("Pareto alpha {:.2}", q.alpha)))
+                .with_show_labels(false)
+                .with_draw_order(15.0),
+        )
+        .map_err(self.fail())
     }
 
     /// Logs a marker of the design plane at `entity` and its label at `entity/label`, `offset`

@@ -61,6 +61,18 @@ impl Comparison {
     }
 }
 
+/// Checks a comparison's road realisations: 1 to [`MAX_REALISATIONS`].
+pub fn check_realisations(realisations: usize) -> Result<()> {
+    if !(1..=MAX_REALISATIONS).contains(&realisations) {
+        return Err(Error::input(
+            "--realisations",
+            "realisations",
+            format!("give 1 to {MAX_REALISATIONS} road realisations, got {realisations}"),
+        ));
+    }
+    Ok(())
+}
+
 /// Runs every manoeuvre with `vehicle` as given and with `curves` applied: one run each (an
 /// amplitude series is an error) on the file's road and, for a manoeuvre with a rough section,
 /// on `realisations - 1` more realisations of it (seeds `seed + 1`, `seed + 2`, ...), in
@@ -71,13 +83,7 @@ pub fn compare(
     manoeuvres: &[PathBuf],
     realisations: usize,
 ) -> Result<Vec<Comparison>> {
-    if !(1..=MAX_REALISATIONS).contains(&realisations) {
-        return Err(Error::input(
-            "--realisations",
-            "realisations",
-            format!("give 1 to {MAX_REALISATIONS} road realisations, got {realisations}"),
-        ));
-    }
+    check_realisations(realisations)?;
     let optimised = curves.apply(vehicle);
     manoeuvres
         .iter()
