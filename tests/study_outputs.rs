@@ -1,4 +1,5 @@
-//! `ridelab study` on the shipped van writes the bytes it wrote before the restructure of issue 8:
+//! `ridelab study --study studies/seed-2013.toml` (the seed's single case on the shipped van)
+//! writes the bytes `ridelab study` wrote before the restructure of issue 8:
 //! every CSV, TOML, SVG and Markdown file and `summary.json` (the recordings excepted: their ids
 //! are random), hashed by SHA-256 with the output directory's path replaced by `OUT`, against the
 //! manifest `tests/expected/study.sha256`, made with ridelab c9fb417, the last commit before the
@@ -34,7 +35,7 @@ fn the_study_writes_the_same_bytes_as_before_the_restructure() {
     let out = common::scratch("study", "bytes").join("study");
     let _ = std::fs::remove_dir_all(&out);
     let out_s = out.to_str().unwrap();
-    common::ridelab_ok(&["study", "--out", out_s]);
+    common::ridelab_ok(&["study", "--study", "studies/seed-2013.toml", "--out", out_s]);
     let mut rows = Vec::new();
     manifest(&out, &out, out_s, &mut rows);
     rows.sort();
@@ -45,17 +46,16 @@ fn the_study_writes_the_same_bytes_as_before_the_restructure() {
         return;
     }
     let expected = std::fs::read_to_string(expected_path).unwrap();
-    let differ: Vec<&str> = expected
-        .lines()
-        .zip(got.lines())
-        .filter(|(a, b)| a != b)
-        .map(|(a, _)| a.split_whitespace().last().unwrap_or(""))
-        .collect();
+    // Compared by path, so that a file added or dropped names itself instead of shifting the rest.
+    let by_path = |text: &str| -> std::collections::BTreeMap<String, String> {
+        text.lines().filter_map(|l| l.split_once("  ").map(|(h, p)| (p.to_string(), h.to_string()))).collect()
+    };
+    let (want, have) = (by_path(&expected), by_path(&got));
+    let differ: Vec<&String> = want.keys().filter(|p| want.get(*p) != have.get(*p)).collect();
+    let extra: Vec<&String> = have.keys().filter(|p| !want.contains_key(*p)).collect();
     assert!(
-        expected == got,
-        "{} of {} study outputs differ from tests/expected/study.sha256 (got {} files): {differ:?}",
-        differ.len(),
-        expected.lines().count(),
-        rows.len()
+        differ.is_empty() && extra.is_empty(),
+        "of {} study outputs in tests/expected/study.sha256, these differ or are missing: {differ:?}; not in the manifest: {extra:?}",
+        want.len()
     );
 }
