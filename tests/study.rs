@@ -231,3 +231,4 @@ fn bad_study_files_are_one_line_errors_and_write_nothing() {
     );
     assert!(!out.exists());
 }
+

@@ -507,7 +507,26 @@ impl Objective {
             }];
         }
         use rayon::prelude::*;
-        self.cases.par_iter().map_init(|| self.workspace(), |ws, c| run(c, ws)).collect()
+        self.cases.par_iter().map(|c| self.with_thread_workspace(|ws| run(c, ws))).collect()
+    }
+
+    /// Runs `f` on this thread's workspace for this objective's record length, made once per
+    /// thread (a weighter's FFT plan costs about 1.4 ms, as much as three case runs).
+    fn with_thread_workspace<R>(&self, f: impl FnOnce(&mut Workspace) -> R) -> R {
+        thread_local! {
+            static WORKSPACE: std::cell::RefCell<Option<(usize, u64, Workspace)>> =
+                const { std::cell::RefCell::new(None) };
+        }
+        let n = self.cases[0].road.steps - self.skip;
+        let dt = self.problem.dt_s.to_bits();
+        WORKSPACE.with(|cell| {
+            let mut slot = cell.borrow_mut();
+            if !matches!(&*slot, Some((sn, sdt, _)) if *sn == n && *sdt == dt) {
+                *slot = Some((n, dt, self.workspace()));
+            }
+            let (_, _, ws) = slot.as_mut().expect("just set");
+            f(ws)
+        })
     }
 
     /// The indices of `B` designs run in lockstep on one case.
