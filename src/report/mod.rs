@@ -8,4 +8,5 @@ pub mod plot;
 pub mod recording;
 pub mod run;
 pub mod study;
+pub mod transfer;
 pub mod verify;

@@ -13,5 +13,5 @@ pub mod validate;
 
 pub use course::{Cone, ConeEdge, ConeStation, Course};
 pub use plan::{AmplitudeSource, Manoeuvre, Plan, SearchGoal, SteeringAmplitude};
-pub use run::{Ending, Run, RunSetup, Telemetry, closed_loop};
+pub use run::{Ending, Run, RunSetup, Telemetry, closed_loop, closed_loop_on};
 pub use spec::*;

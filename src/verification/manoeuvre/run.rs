@@ -123,9 +123,15 @@ pub struct Run {
 
 /// Runs `vehicle` (scales applied) through manoeuvre `m` as `setup` says.
 pub fn closed_loop(m: &Manoeuvre, setup: &RunSetup, vehicle: &Vehicle) -> Result<Run> {
+    closed_loop_on(m, setup, vehicle, m.spec.road_surface(vehicle.mean_track_m()))
+}
+
+/// [`closed_loop`] on a road surface given by the caller instead of the one the file describes
+/// (the ride of `verification::procedure::ride` on a synthesised two-track profile); the course
+/// is still the file's.
+pub fn closed_loop_on(m: &Manoeuvre, setup: &RunSetup, vehicle: &Vehicle, road: RoadSurface) -> Result<Run> {
     let spec = &m.spec;
     let course = spec.course(&m.file, vehicle.spec.geometry.width_m)?;
-    let road = spec.road_surface(vehicle.mean_track_m());
     let [x_start, y_start] = course.start_m;
     let start = StartPose { x_m: x_start, y_m: y_start, yaw_rad: 0.0, speed_m_s: setup.target_kmh / 3.6 };
     let options = SimOptions::default();

@@ -8,9 +8,11 @@
 //! hands matches to a sink).
 
 pub mod compare;
+pub mod ride;
 pub mod search;
 pub mod series;
 pub mod sis;
+pub mod transfer;
 
 pub use search::{
     EntrySpeedFinding, SEARCH_CRITERION, SearchFinding, SpeedRun, SpeedSearchResult, TIP_UP_CRITERION, TipUpFinding,

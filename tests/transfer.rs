@@ -1,0 +1,168 @@
+//! The lumped-to-full-vehicle transfer check (issue 10 item 7): the full vehicle's straight
+//! ride over a synthesised road, the seed's objective computed from it, the map's ranks and gap.
+
+use ridelab::foundation::characteristic::Scales;
+use ridelab::foundation::curves::{AxleCurves, CurvesFile};
+use ridelab::foundation::progress::Progress;
+use ridelab::foundation::road::{RoadClass, RoadSpec, Spectrum};
+use ridelab::foundation::vehicle::{AxlePosition, GRAVITY_M_S2, Vehicle};
+use ridelab::pipeline::transfer::{
+    RideIndices, RoadHolding, TransferCase, TransferCell, TransferMap, TransferSettings, map_axis, transfer_map,
+};
+use ridelab::report::transfer::transfer_csv;
+use ridelab::verification::procedure::ride::straight_ride;
+use std::path::Path;
+
+fn van() -> Vehicle {
+    Vehicle::load(Path::new("vehicles/van.toml")).expect("van loads")
+}
+
+fn class_c(seed: u64) -> RoadSpec {
+    RoadSpec::new(Spectrum::Iso8608 { class: RoadClass::C }, 120.0, 0.02, seed)
+}
+
+/// Both axles at `front` and `rear` scales.
+fn curves(v: &Vehicle, front: Scales, rear: Scales) -> CurvesFile {
+    CurvesFile {
+        vehicle: "vehicles/van.toml".into(),
+        front: Some(AxleCurves::new("quarter", &v.spec.front, front, 0.0, 0.0)),
+        rear: Some(AxleCurves::new("half", &v.spec.rear, rear, 0.0, 0.0)),
+    }
+}
+
+#[test]
+fn straight_ride_carries_the_lever_rule_statics_at_constant_speed() {
+    let v = van();
+    let r = straight_ride(&v, &curves(&v, Scales::default(), Scales::default()), &class_c(3), 20.0, 5.0, 1.0)
+        .expect("rides");
+    assert_eq!(r.len(), 4000);
+    // Statics by hand: the sprung mass split by the CoG position, plus the unsprung mass.
+    let s = &v.spec;
+    let l = s.geometry.cg_to_front_axle_m + s.geometry.cg_to_rear_axle_m;
+    let front =
+        0.5 * (s.mass.sprung_kg * s.geometry.cg_to_rear_axle_m / l + s.mass.unsprung_front_axle_kg) * GRAVITY_M_S2;
+    let rear =
+        0.5 * (s.mass.sprung_kg * s.geometry.cg_to_front_axle_m / l + s.mass.unsprung_rear_axle_kg) * GRAVITY_M_S2;
+    for (k, want) in [front, front, rear, rear].into_iter().enumerate() {
+        assert!((r.static_tyre_load_n[k] - want).abs() < 1e-9 * want, "static {k}");
+    }
+    // Over the rough road the mean loads stay at the statics (drag and drive shift a little from
+    // front to rear); their sum is the weight.
+    let mean = r.mean_tyre_load_n();
+    for k in 0..4 {
+        let rel = mean[k] / r.static_tyre_load_n[k] - 1.0;
+        assert!(rel.abs() < 0.03, "corner {k}: mean {:.1} N against static {:.1} N", mean[k], r.static_tyre_load_n[k]);
+    }
+    let weight = s.mass.total_kg * GRAVITY_M_S2;
+    let sum: f64 = mean.iter().sum();
+    assert!((sum / weight - 1.0).abs() < 0.005, "mean loads {sum:.1} N against the weight {weight:.1} N");
+    // The speed is held: within 1 % of 20 m/s throughout.
+    for (i, &u) in r.speed_m_s.iter().enumerate() {
+        assert!((u - 20.0).abs() < 0.2, "speed {u} m/s at sample {i}");
+    }
+    // The van rides: the body moves, the wheels stay on the road and the roll stays small.
+    for a in &r.axle_accel_m_s2 {
+        let rms = (a.iter().map(|x| x * x).sum::<f64>() / a.len() as f64).sqrt();
+        assert!(rms > 0.1 && rms < 3.0, "body acceleration RMS {rms} m/s^2");
+    }
+    assert!(r.tyre_load_n.iter().flatten().all(|&f| f > 0.0), "a wheel lifted on a class C road at 72 km/h");
+    assert!(r.roll_rad.iter().all(|x| x.abs() < 2f64.to_radians()));
+}
+
+fn one_case(seed: u64, duration_s: f64) -> TransferCase {
+    TransferCase {
+        name: format!("C-72-s{seed}"),
+        vehicle: van(),
+        road: class_c(seed),
+        speed_m_s: 20.0,
+        duration_s,
+        transient_s: 1.0,
+        weight: 1.0,
+    }
+}
+
+#[test]
+fn base_design_normalises_to_the_weights_and_the_map_repeats_byte_for_byte() {
+    let v = van();
+    let optimum = curves(&v, Scales { spring: 0.9, damper: 0.8 }, Scales::default());
+    let cases = [one_case(5, 3.0)];
+    let settings = TransferSettings { road_holding: RoadHolding::Dlc, ..TransferSettings::default() };
+    let run = || {
+        transfer_map(
+            &cases,
+            &optimum,
+            AxlePosition::Rear,
+            Scales::default(),
+            (0.2, 0.4),
+            3,
+            &settings,
+            &Progress::hidden(),
+        )
+        .expect("maps")
+    };
+    let a = run();
+    // The grid is centred on the lumped optimum (the rear's 1, 1), which is the base design:
+    // its objective is the sum of the three weights, exactly.
+    assert_eq!(a.lumped_cell, Some(4));
+    assert_eq!(a.lumped.objective, 3.0);
+    assert_eq!(a.cells[4].objective, 3.0);
+    assert_eq!(a.spring, vec![0.8, 1.0, 1.2]);
+    assert!(a.cells.iter().all(|c| c.objective.is_finite() && c.failure.is_none()));
+    // The map is smooth enough to have a spread, and the rank agrees with the cells.
+    let below = a.cells.iter().filter(|c| c.objective < 3.0).count();
+    assert_eq!(a.lumped_rank, below + 1);
+    let b = run();
+    assert_eq!(transfer_csv(&[a]), transfer_csv(&[b]));
+}
+
+fn cell(spring: f64, damper: f64, objective: f64) -> TransferCell {
+    let i = RideIndices { body_accel_wrms_m_s2: objective, road_holding: 1.0, roll_rms_rad: 0.0 };
+    TransferCell { scales: Scales { spring, damper }, objective, indices: vec![i], failure: None }
+}
+
+#[test]
+fn rank_and_gap_on_a_hand_made_map() {
+    // A 3 x 3 map, rows damper 0.5, 1, 1.5, columns spring 0.8, 1, 1.2; the lumped optimum is the
+    // centre (objective 2.0), three cells are better, the best at spring 1.2, damper 0.5.
+    let values = [[2.5, 1.9, 1.5], [2.2, 2.0, 1.8], [3.0, 2.0, 2.6]];
+    let (spring, damper) = (vec![0.8, 1.0, 1.2], vec![0.5, 1.0, 1.5]);
+    let mut cells: Vec<TransferCell> = Vec::new();
+    for (r, d) in damper.iter().enumerate() {
+        for (c, s) in spring.iter().enumerate() {
+            cells.push(cell(*s, *d, values[r][c]));
+        }
+    }
+    cells[8].objective = f64::INFINITY;
+    cells[8].failure = Some("guard".into());
+    let lumped = cells[4].clone();
+    let base = vec![RideIndices { body_accel_wrms_m_s2: 1.0, road_holding: 1.0, roll_rms_rad: 1.0 }];
+    let m = TransferMap::new(
+        AxlePosition::Front,
+        TransferSettings::default(),
+        vec!["hand".into()],
+        spring,
+        damper,
+        cells,
+        base,
+        lumped,
+    );
+    assert_eq!(m.best, 2);
+    assert_eq!(m.lumped_cell, Some(4));
+    assert_eq!(m.lumped_rank, 4);
+    let gap = m.gap();
+    assert!((gap.spring - 0.2).abs() < 1e-12 && (gap.damper + 0.5).abs() < 1e-12, "{gap:?}");
+    // Ties share a rank; the failed cell ranks last.
+    assert_eq!(m.ranks(), vec![7, 3, 1, 6, 4, 2, 8, 4, 9]);
+    let csv = transfer_csv(&[m]);
+    assert!(csv.lines().nth(3).expect("row").ends_with(",1,0,1,"), "{csv}");
+    assert!(csv.lines().nth(9).expect("row").ends_with(",9,0,0,guard"), "{csv}");
+}
+
+#[test]
+fn map_axes_stay_in_the_bounds_and_keep_the_centre() {
+    assert_eq!(map_axis(1.0, 0.3, 7, (0.5, 2.0))[3], 1.0);
+    let low = map_axis(0.6, 0.3, 7, (0.5, 2.0));
+    assert!((low[0] - 0.5).abs() < 1e-12 && (low[6] - 1.1).abs() < 1e-12, "{low:?}");
+    let wide = map_axis(1.0, 5.0, 3, (0.3, 3.0));
+    assert!(wide.iter().zip([0.3, 1.65, 3.0]).all(|(a, b)| (a - b).abs() < 1e-12), "{wide:?}");
+}
