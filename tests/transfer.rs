@@ -49,9 +49,8 @@ fn straight_ride_carries_the_lever_rule_statics_at_constant_speed() {
     // Over the rough road the mean loads stay at the statics (drag and drive shift a little from
     // front to rear); their sum is the weight.
     let mean = r.mean_tyre_load_n();
-    for k in 0..4 {
-        let rel = mean[k] / r.static_tyre_load_n[k] - 1.0;
-        assert!(rel.abs() < 0.03, "corner {k}: mean {:.1} N against static {:.1} N", mean[k], r.static_tyre_load_n[k]);
+    for (k, (m, s)) in mean.iter().zip(&r.static_tyre_load_n).enumerate() {
+        assert!((m / s - 1.0).abs() < 0.03, "corner {k}: mean {m:.1} N against static {s:.1} N");
     }
     let weight = s.mass.total_kg * GRAVITY_M_S2;
     let sum: f64 = mean.iter().sum();
@@ -165,4 +164,23 @@ fn map_axes_stay_in_the_bounds_and_keep_the_centre() {
     assert!((low[0] - 0.5).abs() < 1e-12 && (low[6] - 1.1).abs() < 1e-12, "{low:?}");
     let wide = map_axis(1.0, 5.0, 3, (0.3, 3.0));
     assert!(wide.iter().zip([0.3, 1.65, 3.0]).all(|(a, b)| (a - b).abs() < 1e-12), "{wide:?}");
+}
+
+#[test]
+#[ignore = "timing probe"]
+fn probe_ride_time() {
+    let v = van();
+    let c = curves(&v, Scales::default(), Scales::default());
+    for dx in [0.02, 0.05] {
+        let mut road = class_c(1);
+        road.length_m = 250.0;
+        road.dx_m = dx;
+        let t = std::time::Instant::now();
+        let r = straight_ride(&v, &c, &road, 20.0, 11.0, 1.0).expect("rides");
+        println!("dx {dx}: {:.3} s for {} samples", t.elapsed().as_secs_f64(), r.len());
+    }
+    let m = ridelab::verification::manoeuvre::Manoeuvre::load(Path::new("manoeuvres/ride.toml")).unwrap();
+    let t = std::time::Instant::now();
+    let _ = ridelab::verification::procedure::run_single(&m, &v).unwrap();
+    println!("ride.toml 61 s: {:.3} s", t.elapsed().as_secs_f64());
 }

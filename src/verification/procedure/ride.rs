@@ -144,6 +144,29 @@ fn ride_manoeuvre(length_m: f64, dx_m: f64, speed_m_s: f64, duration_s: f64) -> 
     Manoeuvre::new(Path::new("<straight ride>"), spec)
 }
 
+/// A ride road built once for many rides: the surface of a [`RoadSpec`]'s profile behind the
+/// level lead-in, for a vehicle of the given geometry (the lead depends on the CoG-to-front-axle
+/// distance and the tracks). Building it (synthesis and height field) costs about as much as a
+/// third of an 11 s ride at 2 cm spacing, so a map builds it once per case.
+#[derive(Debug, Clone)]
+pub struct RideRoad {
+    surface: RoadSurface,
+    spec: RoadSpec,
+    offset_m: f64,
+    cg_to_front_axle_m: f64,
+}
+
+impl RideRoad {
+    /// The ride road of `road` for `vehicle`.
+    pub fn new(vehicle: &Vehicle, road: &RoadSpec) -> Result<RideRoad> {
+        road.validate(Path::new("<straight ride>"), "road")?;
+        let a = vehicle.spec.geometry.cg_to_front_axle_m;
+        let offset_m = START_X_M + a + LEAD_M;
+        let surface = ride_surface(road, offset_m, vehicle.mean_track_m());
+        Ok(RideRoad { surface, spec: road.clone(), offset_m, cg_to_front_axle_m: a })
+    }
+}
+
 /// Drives `vehicle` with `curves` applied straight at `speed_m_s` over `road` for `duration_s`
 /// (1 kHz steps) and returns what it recorded after the first `transient_s`. Deterministic: the
 /// same arguments give the same record bit for bit.
@@ -158,8 +181,19 @@ pub fn straight_ride(
     duration_s: f64,
     transient_s: f64,
 ) -> Result<RideRecord> {
+    straight_ride_on(vehicle, curves, &RideRoad::new(vehicle, road)?, speed_m_s, duration_s, transient_s)
+}
+
+/// [`straight_ride`] on a road built beforehand (for the same vehicle geometry).
+pub fn straight_ride_on(
+    vehicle: &Vehicle,
+    curves: &CurvesFile,
+    road: &RideRoad,
+    speed_m_s: f64,
+    duration_s: f64,
+    transient_s: f64,
+) -> Result<RideRecord> {
     let origin = Path::new("<straight ride>");
-    road.validate(origin, "road")?;
     if !(transient_s >= 0.0 && transient_s < duration_s) {
         return Err(Error::input(
             origin,
@@ -169,8 +203,11 @@ pub fn straight_ride(
     }
     let v = curves.apply(vehicle);
     let g = &v.spec.geometry;
-    let offset = START_X_M + g.cg_to_front_axle_m + LEAD_M;
-    let length = offset + road.length_m;
+    if g.cg_to_front_axle_m != road.cg_to_front_axle_m {
+        return Err(Error::input(origin, "road", "was built for a vehicle of another CoG position"));
+    }
+    let offset = road.offset_m;
+    let length = offset + road.spec.length_m;
     let needed = START_X_M + g.cg_to_front_axle_m + 1.05 * speed_m_s * duration_s + 2.0;
     if needed > length {
         return Err(Error::input(
@@ -178,15 +215,14 @@ pub fn straight_ride(
             "road.length_m",
             format!(
                 "{} m of profile is too short for {duration_s} s at {speed_m_s} m/s behind a {LEAD_M} m lead (need {:.0} m)",
-                road.length_m,
+                road.spec.length_m,
                 needed - offset
             ),
         ));
     }
-    let m = ride_manoeuvre(length, road.dx_m, speed_m_s, duration_s)?;
-    let surface = ride_surface(road, offset, v.mean_track_m());
+    let m = ride_manoeuvre(length, road.spec.dx_m, speed_m_s, duration_s)?;
     let setup = RunSetup { target_kmh: speed_m_s * 3.6, robot: None, amplitude_multiple: None };
-    let run = closed_loop_on(&m, &setup, &v, surface)?;
+    let run = closed_loop_on(&m, &setup, &v, road.surface.clone())?;
     let t = &run.telemetry;
     if t.ending != Ending::TimeLimit {
         return Err(Error::numerical("straight ride", format!("ended in a {} before {duration_s} s", t.ending)));
