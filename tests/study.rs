@@ -207,8 +207,8 @@ fn bad_study_files_are_one_line_errors_and_write_nothing() {
             &["road[1].weight"],
         ),
         ("case = \"half payload\"", "case = \"overloaded\"", &["load[1].case", "overloaded"]),
-        ("duration_s = 11.0", "duration_s = 1.5", &["duration_s", "transient"]),
-        ("[pareto]\npoints = 9", "[pareto]\npoints = 0", &["pareto.points"]),
+        ("duration_s = 8.0", "duration_s = 1.5", &["duration_s", "transient"]),
+        ("[pareto]\npoints = 7", "[pareto]\npoints = 0", &["pareto.points"]),
     ];
     for (k, (from, to, needles)) in cases.iter().enumerate() {
         let name = format!("bad{k}.toml");
@@ -231,4 +231,3 @@ fn bad_study_files_are_one_line_errors_and_write_nothing() {
     );
     assert!(!out.exists());
 }
-

@@ -331,7 +331,7 @@ pub fn run_study(a: StudyArgs) -> Result<()> {
         super::print_json(&r.summary);
         return Ok(());
     }
-    for line in ridelab::report::study::terminal_lines(&r.file, &r.study) {
+    for line in ridelab::report::study::terminal_lines(&r.file, &r.study, &r.transfer) {
         println!("{line}");
     }
     if let Some(comparisons) = &r.comparisons {

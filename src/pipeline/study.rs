@@ -6,7 +6,9 @@
 use crate::foundation::error::Result;
 use crate::foundation::io::{StagedDir, write_text};
 use crate::foundation::progress::Progress;
+use crate::pipeline::transfer::{Combine, RoadHolding, TransferCase, TransferMap, TransferSettings, transfer_map};
 use crate::report::study::{axle_json, write_study};
+use crate::seed::objective::{Combination, RoadHolding as LumpedRoadHolding};
 use crate::seed::study::Study;
 use crate::seed::study_file::Study as StudyFile;
 use crate::verification::procedure::compare::{Comparison, compare, default_manoeuvres};
@@ -18,6 +20,9 @@ pub struct StudyReport {
     pub file: StudyFile,
     /// Both axles and the curves.
     pub study: Study,
+    /// The full-vehicle maps of both axles around the lumped optimum, when the study asks and the
+    /// vehicle has full-vehicle data.
+    pub transfer: Vec<TransferMap>,
     /// The verification, when the vehicle has full-vehicle data.
     pub comparisons: Option<Vec<Comparison>>,
     /// The study's `summary.json`.
@@ -47,12 +52,20 @@ pub fn study(
     let vehicle_path = vehicle.path.clone();
     let vehicle_path = vehicle_path.as_path();
     let study = crate::seed::study::run(&file, progress)?;
+    let transfer = transfer_maps(&file, &study, progress)?;
     let staged = StagedDir::new(out)?;
     let dir = staged.path();
-    write_study(dir, &file, &study)?;
+    write_study(dir, &file, &study, &transfer)?;
+    if !transfer.is_empty() {
+        crate::report::transfer::write_transfer(dir, &transfer)?;
+    }
     let mut summary = serde_json::Map::new();
     for a in &study.axles {
-        summary.insert(a.axle().name().to_string(), axle_json(a));
+        let mut j = axle_json(a);
+        if let Some(m) = transfer.iter().find(|m| m.axle == a.axle()) {
+            j["full_vehicle_transfer"] = crate::report::transfer::map_json(m);
+        }
+        summary.insert(a.axle().name().to_string(), j);
     }
     let curves_path = out.join("optimised.toml");
     let comparisons = if vehicle.spec.full_vehicle.is_some() {
@@ -89,5 +102,52 @@ pub fn study(
     let summary = serde_json::Value::Object(summary);
     write_text(&dir.join("summary.json"), &serde_json::to_string_pretty(&summary).expect("JSON"))?;
     staged.commit()?;
-    Ok(StudyReport { file, study, comparisons, summary })
+    Ok(StudyReport { file, study, transfer, comparisons, summary })
+}
+
+/// The full-vehicle check of the lumped optimum (issue 10 item 7): per axle, the study file's
+/// `[full_vehicle]` map around the lumped optimum (the other axle at its optimum) over every
+/// operating case on its first `realisations` road realisations, the same roads, speeds and
+/// loads the lumped models drove; empty when the file or the vehicle has no full-vehicle part.
+fn transfer_maps(file: &StudyFile, study: &Study, progress: &Progress) -> Result<Vec<TransferMap>> {
+    let (Some(t), Some(_)) = (&file.spec.full_vehicle, &file.vehicle.spec.full_vehicle) else {
+        return Ok(Vec::new());
+    };
+    let s = &file.spec;
+    let mut cases = Vec::new();
+    for c in &file.cases {
+        for k in 0..t.realisations {
+            cases.push(TransferCase {
+                name: if t.realisations > 1 { format!("{}, road {}", c.name, k + 1) } else { c.name.clone() },
+                vehicle: c.vehicle.clone(),
+                road: file.road_spec(c.road, k),
+                speed_m_s: c.speed_m_s,
+                duration_s: s.duration_s,
+                transient_s: s.transient_s,
+                weight: c.weight,
+            });
+        }
+    }
+    let settings = TransferSettings {
+        weights: s.weights,
+        road_holding: match s.road_holding {
+            LumpedRoadHolding::TyreForceRange => RoadHolding::Range,
+            LumpedRoadHolding::DynamicLoadCoefficient => RoadHolding::Dlc,
+        },
+        combine: match s.combine {
+            Combination::WeightedMean => Combine::Mean,
+            Combination::WorstCase => Combine::Worst,
+        },
+        spring_bounds: s.spring_bounds,
+        damper_bounds: s.damper_bounds,
+    };
+    study
+        .axles
+        .iter()
+        .map(|a| {
+            let centre = a.optimum.best.scales;
+            let half_span = (t.half_span * centre.spring, t.half_span * centre.damper);
+            transfer_map(&cases, &study.curves, a.axle(), centre, half_span, t.n, &settings, progress)
+        })
+        .collect()
 }

@@ -363,7 +363,7 @@ fn write_pareto_figure(dir: &Path, a: &AxleStudy, p: &ParetoFront) -> Result<()>
     crate::report::plot::front_plot(
         &dir.join("pareto.svg"),
         &format!(
-            "{} axle: comfort against road holding ({} cases x realisations)",
+            "{} axle: comfort against road holding over {} case-realisations",
             a.axle().name(),
             a.objective.case_count()
         ),
@@ -378,7 +378,12 @@ fn write_pareto_figure(dir: &Path, a: &AxleStudy, p: &ParetoFront) -> Result<()>
 /// Writes the study's outputs: per axle `out/<axle>/` (`optimised.toml` of the axle,
 /// `history.csv`, `grid.csv`, `cases.csv`, figures, `pareto.svg`, `recording.rrd`), and
 /// `out/optimised.toml`, `out/pareto.csv` and the study report `out/report.md`.
-pub fn write_study(out: &Path, file: &StudyFile, study: &Study) -> Result<()> {
+pub fn write_study(
+    out: &Path,
+    file: &StudyFile,
+    study: &Study,
+    transfer: &[crate::verification::procedure::transfer::TransferMap],
+) -> Result<()> {
     let vehicle = &file.vehicle;
     for a in &study.axles {
         let dir = out.join(a.axle().name());
@@ -400,7 +405,13 @@ pub fn write_study(out: &Path, file: &StudyFile, study: &Study) -> Result<()> {
     if study.axles.iter().any(|a| a.pareto.is_some()) {
         write_text(&out.join("pareto.csv"), &pareto_csv(study))?;
     }
-    write_text(&out.join("report.md"), &study_report(file, study))?;
+    let mut report = study_report(file, study);
+    if !transfer.is_empty() {
+        report += "## The lumped optimum on the full vehicle\n\n";
+        report += &crate::report::transfer::transfer_paragraph(transfer);
+        report += " (`transfer.csv`, `transfer-front.svg`, `transfer-rear.svg`)\n";
+    }
+    write_text(&out.join("report.md"), &report)?;
     study.curves.save(&out.join("optimised.toml"))
 }
 
@@ -411,7 +422,11 @@ fn spread_text(s: &crate::foundation::statistics::Spread) -> String {
 
 /// What the terminal shows of a study, per axle: the optimum with its spread, the improvement
 /// with its confidence interval, the Pareto front's size.
-pub fn terminal_lines(file: &StudyFile, study: &Study) -> Vec<String> {
+pub fn terminal_lines(
+    file: &StudyFile,
+    study: &Study,
+    transfer: &[crate::verification::procedure::transfer::TransferMap],
+) -> Vec<String> {
     let s = &file.spec;
     let mut out = vec![format!(
         "{}: {} cases x {} road realisations, {} s records, {} of the objectives, road holding by the {}",
@@ -457,6 +472,23 @@ pub fn terminal_lines(file: &StudyFile, study: &Study) -> Vec<String> {
                 p.front().len(),
                 p.points.len(),
                 holding_words(a)
+            ));
+        }
+        if let Some(m) = transfer.iter().find(|m| m.axle == a.axle()) {
+            let (b, g) = (m.best_cell(), m.gap());
+            out.push(format!(
+                "  full vehicle ({} x {} map, {} cases): best spring {:.3}, damper {:.3} (I {:.4}); the lumped optimum ranks {} of {} (I {:.4}); gap {:+.3} spring, {:+.3} damper",
+                m.spring.len(),
+                m.damper.len(),
+                m.cases.len(),
+                b.scales.spring,
+                b.scales.damper,
+                b.objective,
+                m.lumped_rank,
+                m.cells.len(),
+                m.lumped.objective,
+                g.spring,
+                g.damper
             ));
         }
     }

@@ -100,7 +100,11 @@ pub fn transfer_paragraph(maps: &[TransferMap]) -> String {
          {} x {} map of each axle's scales around the lumped optimum.",
         first.cases.len(),
         if first.cases.len() == 1 { "" } else { "s" },
-        first.cases.join(", "),
+        if first.cases.len() <= 4 {
+            first.cases.join("; ")
+        } else {
+            format!("{} to {}", first.cases[0], first.cases[first.cases.len() - 1])
+        },
         match first.settings.road_holding {
             RoadHolding::Range => "the tyre-load range",
             RoadHolding::Dlc => "the dynamic load coefficient",
@@ -138,4 +142,17 @@ pub fn transfer_paragraph(maps: &[TransferMap]) -> String {
 fn capitalised(s: &str) -> String {
     let mut c = s.chars();
     c.next().map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
+}
+
+/// The summary of one map for `summary.json`: the full-vehicle best cell, the lumped optimum's
+/// objective and rank on the map, and the gap in scales.
+pub fn map_json(m: &TransferMap) -> serde_json::Value {
+    let (b, l, g) = (m.best_cell(), &m.lumped, m.gap());
+    serde_json::json!({
+        "cases": m.cases.len(),
+        "n": m.spring.len(),
+        "full_vehicle_best": { "scales": b.scales, "objective": b.objective },
+        "lumped_optimum": { "scales": l.scales, "objective": l.objective, "rank": m.lumped_rank, "of": m.cells.len() },
+        "gap": g,
+    })
 }

@@ -62,13 +62,36 @@ const FD_STEP: f64 = 1e-4;
 /// the Lagrangian Hessian and an L1 merit line search), from the base design (1, 1), with
 /// central finite-difference gradients. `progress` is called after every iterate.
 pub fn optimise(objective: &Objective, max_iterations: usize, progress: &dyn Fn(&HistoryRow)) -> Result<Optimum> {
-    optimise_from(objective, Scales::default(), max_iterations, progress)
+    optimise_from(objective, Scales::default(), Tolerance::FINE, max_iterations, progress)
 }
 
-/// [`optimise`] from the design `start` (its evaluation is the optimum's `initial`).
+/// When SLSQP stops (a relative change of the objective below `ftol_rel`, or of both scales
+/// below `xtol_abs`) and how it takes gradients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Relative objective change.
+    pub ftol_rel: f64,
+    /// Absolute scale change.
+    pub xtol_abs: f64,
+    /// Central finite differences (4 probes a gradient, error O(h^2)); otherwise forward
+    /// differences (2 probes, O(h)).
+    pub central_differences: bool,
+}
+
+impl Tolerance {
+    /// The optimum itself: 1e-7 in the objective, 1e-5 in the scales, central differences.
+    pub const FINE: Tolerance = Tolerance { ftol_rel: 1e-7, xtol_abs: 1e-5, central_differences: true };
+    /// A point of a sweep (the Pareto front), read to three decimals: 1e-5 and 1e-3, forward
+    /// differences.
+    pub const SWEEP: Tolerance = Tolerance { ftol_rel: 1e-5, xtol_abs: 1e-3, central_differences: false };
+}
+
+/// [`optimise`] from the design `start` (its evaluation is the optimum's `initial`) to
+/// `tolerance`.
 pub fn optimise_from(
     objective: &Objective,
     start: Scales,
+    tolerance: Tolerance,
     max_iterations: usize,
     progress: &dyn Fn(&HistoryRow),
 ) -> Result<Optimum> {
@@ -94,19 +117,29 @@ pub fn optimise_from(
             None => (eval(x), 0),
             Some(g) => {
                 *iterations.borrow_mut() += 1;
-                // The point and its four central-difference probes run as one lockstep batch.
+                // The point and its finite-difference probes run as one lockstep batch.
                 let h = [FD_STEP * x[0].abs().max(1.0), FD_STEP * x[1].abs().max(1.0)];
-                let designs = [
-                    Scales { spring: x[0], damper: x[1] },
-                    Scales { spring: x[0] + h[0], damper: x[1] },
-                    Scales { spring: x[0] - h[0], damper: x[1] },
-                    Scales { spring: x[0], damper: x[1] + h[1] },
-                    Scales { spring: x[0], damper: x[1] - h[1] },
-                ];
+                let at = Scales { spring: x[0], damper: x[1] };
+                let designs: Vec<Scales> = if tolerance.central_differences {
+                    vec![
+                        at,
+                        Scales { spring: x[0] + h[0], damper: x[1] },
+                        Scales { spring: x[0] - h[0], damper: x[1] },
+                        Scales { spring: x[0], damper: x[1] + h[1] },
+                        Scales { spring: x[0], damper: x[1] - h[1] },
+                    ]
+                } else {
+                    vec![at, Scales { spring: x[0] + h[0], damper: x[1] }, Scales { spring: x[0], damper: x[1] + h[1] }]
+                };
                 *evaluations.borrow_mut() += designs.len();
                 let e = objective.evaluate_many(&designs, &mut ws.borrow_mut());
-                g[0] = (e[1].objective - e[2].objective) / (2.0 * h[0]);
-                g[1] = (e[3].objective - e[4].objective) / (2.0 * h[1]);
+                if tolerance.central_differences {
+                    g[0] = (e[1].objective - e[2].objective) / (2.0 * h[0]);
+                    g[1] = (e[3].objective - e[4].objective) / (2.0 * h[1]);
+                } else {
+                    g[0] = (e[1].objective - e[0].objective) / h[0];
+                    g[1] = (e[2].objective - e[0].objective) / h[1];
+                }
                 (e[0], *iterations.borrow())
             }
         };
@@ -135,7 +168,11 @@ pub fn optimise_from(
             Box::new(c) as Box<ConstraintFn>
         })
         .collect();
-    let tol = slsqp::StopTols { ftol_rel: 1e-7, xtol_abs: vec![1e-5, 1e-5], ..Default::default() };
+    let tol = slsqp::StopTols {
+        ftol_rel: tolerance.ftol_rel,
+        xtol_abs: vec![tolerance.xtol_abs, tolerance.xtol_abs],
+        ..Default::default()
+    };
     let bounds = [p.spring_bounds, p.damper_bounds];
     let outcome =
         slsqp::minimize(func, &[start.spring, start.damper], &bounds, &cons, (), max_iterations * 5, Some(tol));

@@ -5,7 +5,7 @@
 //! road-holding Pareto front by a weight sweep over SLSQP.
 
 use super::objective::{CaseEvaluation, Combination, Evaluation, Objective};
-use super::optimise::{Optimum, optimise_from};
+use super::optimise::{Optimum, Tolerance, optimise_from};
 use crate::foundation::characteristic::Scales;
 use crate::foundation::error::Result;
 use crate::foundation::statistics::{MeanInterval, Spread, paired_difference};
@@ -196,7 +196,7 @@ pub struct OptimumSpread {
 pub fn optimum_spread(per_realisation: &[Objective], max_iterations: usize, done: &dyn Fn()) -> Result<OptimumSpread> {
     let mut optima = Vec::new();
     for o in per_realisation {
-        let opt = optimise_from(o, Scales::default(), max_iterations, &|_| {})?;
+        let opt = optimise_from(o, Scales::default(), Tolerance::FINE, max_iterations, &|_| {})?;
         optima.push(opt.best);
         done();
     }
@@ -261,7 +261,8 @@ pub fn mark_non_dominated(points: &mut [ParetoPoint]) {
 }
 
 /// The Pareto front by a weight sweep over SLSQP (`points` values of `alpha` from 0 to 1), each
-/// run started from the previous one's optimum; `optimum` is the study's optimum.
+/// run started from the previous one's optimum and stopped at [`Tolerance::SWEEP`]; `optimum` is
+/// the study's optimum.
 pub fn pareto_front(
     objective: &Objective,
     points: usize,
@@ -276,7 +277,7 @@ pub fn pareto_front(
     for i in 0..points {
         let alpha = i as f64 / (points - 1) as f64;
         let sweep = objective.with_weights([alpha * total, (1.0 - alpha) * total, w[2]]);
-        let opt: Optimum = optimise_from(&sweep, start, max_iterations, &|_| {})?;
+        let opt: Optimum = optimise_from(&sweep, start, Tolerance::SWEEP, max_iterations, &|_| {})?;
         start = opt.best.scales;
         let (comfort, road_holding) = comfort_and_holding(objective, opt.best.scales);
         out.push(ParetoPoint { alpha, evaluation: opt.best, comfort, road_holding, non_dominated: false });
