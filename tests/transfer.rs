@@ -85,7 +85,8 @@ fn base_design_normalises_to_the_weights_and_the_map_repeats_byte_for_byte() {
     let v = van();
     let optimum = curves(&v, Scales { spring: 0.9, damper: 0.8 }, Scales::default());
     let cases = [one_case(5, 3.0)];
-    let settings = TransferSettings { road_holding: RoadHolding::Dlc, ..TransferSettings::default() };
+    let settings =
+        TransferSettings { road_holding: RoadHolding::DynamicLoadCoefficient, ..TransferSettings::default() };
     let run = || {
         transfer_map(
             &cases,

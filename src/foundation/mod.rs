@@ -3,6 +3,7 @@ pub mod characteristic;
 pub mod curves;
 pub mod error;
 pub mod io;
+pub mod objective;
 pub mod progress;
 pub mod road;
 pub mod signal;

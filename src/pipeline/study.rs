@@ -6,9 +6,8 @@
 use crate::foundation::error::Result;
 use crate::foundation::io::{StagedDir, write_text};
 use crate::foundation::progress::Progress;
-use crate::pipeline::transfer::{Combine, RoadHolding, TransferCase, TransferMap, TransferSettings, transfer_map};
+use crate::pipeline::transfer::{TransferCase, TransferMap, TransferSettings, transfer_map};
 use crate::report::study::{axle_json, write_study};
-use crate::seed::objective::{Combination, RoadHolding as LumpedRoadHolding};
 use crate::seed::study::Study;
 use crate::seed::study_file::Study as StudyFile;
 use crate::verification::procedure::compare::{Comparison, compare, default_manoeuvres};
@@ -130,14 +129,8 @@ fn transfer_maps(file: &StudyFile, study: &Study, progress: &Progress) -> Result
     }
     let settings = TransferSettings {
         weights: s.weights,
-        road_holding: match s.road_holding {
-            LumpedRoadHolding::TyreForceRange => RoadHolding::Range,
-            LumpedRoadHolding::DynamicLoadCoefficient => RoadHolding::Dlc,
-        },
-        combine: match s.combine {
-            Combination::WeightedMean => Combine::Mean,
-            Combination::WorstCase => Combine::Worst,
-        },
+        road_holding: s.road_holding,
+        combine: s.combine,
         spring_bounds: s.spring_bounds,
         damper_bounds: s.damper_bounds,
     };

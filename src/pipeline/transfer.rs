@@ -13,8 +13,8 @@ use crate::foundation::road::RoadSpec;
 use crate::foundation::vehicle::{AxlePosition, Vehicle};
 use crate::verification::procedure::ride::{RideRoad, straight_ride_on};
 pub use crate::verification::procedure::transfer::{
-    Combine, RideIndices, RoadHolding, TransferCell, TransferMap, TransferSettings, case_objective, combine, map_axis,
-    ride_indices,
+    Combination, RideIndices, RoadHolding, TransferCell, TransferMap, TransferSettings, case_objective, combine,
+    map_axis, ride_indices,
 };
 use rayon::prelude::*;
 

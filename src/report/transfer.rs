@@ -15,8 +15,8 @@ pub fn csv_header(maps: &[TransferMap]) -> Vec<String> {
     let mut h: Vec<String> = ["axle", "spring_scale", "damper_scale", "objective"].map(String::from).to_vec();
     if let Some(m) = maps.first() {
         let rh = match m.settings.road_holding {
-            RoadHolding::Range => "tyre_load_range_n",
-            RoadHolding::Dlc => "dlc",
+            RoadHolding::TyreForceRange => "tyre_load_range_n",
+            RoadHolding::DynamicLoadCoefficient => "dlc",
         };
         for c in &m.cases {
             for index in ["body_accel_wrms_m_s2", rh, "roll_rms_rad"] {
@@ -106,12 +106,12 @@ pub fn transfer_paragraph(maps: &[TransferMap]) -> String {
             format!("{} to {}", first.cases[0], first.cases[first.cases.len() - 1])
         },
         match first.settings.road_holding {
-            RoadHolding::Range => "the tyre-load range",
-            RoadHolding::Dlc => "the dynamic load coefficient",
+            RoadHolding::TyreForceRange => "the tyre-load range",
+            RoadHolding::DynamicLoadCoefficient => "the dynamic load coefficient",
         },
         match first.settings.combine {
-            crate::verification::procedure::transfer::Combine::Mean => "weighted mean",
-            crate::verification::procedure::transfer::Combine::Worst => "worst case",
+            crate::verification::procedure::transfer::Combination::WeightedMean => "weighted mean",
+            crate::verification::procedure::transfer::Combination::WorstCase => "worst case",
         },
         first.spring.len(),
         first.damper.len(),

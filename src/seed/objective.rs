@@ -6,6 +6,7 @@
 
 use crate::foundation::characteristic::Scales;
 use crate::foundation::error::{Error, Result};
+pub use crate::foundation::objective::{Combination, RoadHolding};
 use crate::foundation::road::{Profile, RoadSpec, Spectrum};
 use crate::foundation::signal::iso2631::{FrequencyWeighter, Weighting};
 use crate::foundation::vehicle::{AxlePosition, GRAVITY_M_S2, Vehicle};
@@ -207,29 +208,6 @@ impl Indices {
     }
 }
 
-/// The road-holding index of the objective (study-file key `road_holding`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RoadHolding {
-    /// The seed's I2, the tyre-force range max - min (eq 21): an extreme value, it grows with the
-    /// record length.
-    #[default]
-    TyreForceRange,
-    /// The dynamic load coefficient std(F_z) / F_z,static (Cebon 1999), which does not grow
-    /// with the record length.
-    DynamicLoadCoefficient,
-}
-
-impl RoadHolding {
-    /// `tyre_force_range` or `dynamic_load_coefficient`.
-    pub fn name(self) -> &'static str {
-        match self {
-            RoadHolding::TyreForceRange => "tyre_force_range",
-            RoadHolding::DynamicLoadCoefficient => "dynamic_load_coefficient",
-        }
-    }
-}
-
 /// One objective evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Evaluation {
@@ -328,17 +306,6 @@ pub struct CaseEvaluation {
     pub objective: f64,
 }
 
-/// How the cases' objectives combine into the one SLSQP minimises (study-file key `combine`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Combination {
-    /// Weighted mean over every case and realisation.
-    #[default]
-    WeightedMean,
-    /// The worst case: the largest of the cases' objectives, each a mean over its realisations.
-    WorstCase,
-}
-
 /// The objective of a [`Problem`] on one vehicle: the seed's single road, or a study's operating
 /// cases each on its road realisations, every road sampled once.
 pub struct Objective {
@@ -346,6 +313,8 @@ pub struct Objective {
     /// and the vehicle's load are those of the first case.
     pub problem: Problem,
     cases: std::sync::Arc<Vec<CaseRoad>>,
+    /// One case of each distinct vehicle (load), in case order: the constraints' loads.
+    loads: std::sync::Arc<Vec<usize>>,
     combination: Combination,
     skip: usize,
     /// Indices of the base design (scales 1, 1), averaged over the cases with their weights.
@@ -386,7 +355,20 @@ impl Objective {
                 base: Indices::UNIT,
             })
             .collect();
-        let mut obj = Objective { problem, cases: std::sync::Arc::new(roads), combination, skip, base: Indices::UNIT };
+        let mut loads: Vec<usize> = Vec::new();
+        for (i, c) in roads.iter().enumerate() {
+            if !loads.iter().any(|&j| roads[j].vehicle == c.vehicle) {
+                loads.push(i);
+            }
+        }
+        let mut obj = Objective {
+            problem,
+            cases: std::sync::Arc::new(roads),
+            loads: std::sync::Arc::new(loads),
+            combination,
+            skip,
+            base: Indices::UNIT,
+        };
         let bases = obj.case_indices(&[Scales::default()], None);
         for (c, base) in obj.cases.iter().zip(&bases) {
             let base = base[0];
@@ -433,6 +415,7 @@ impl Objective {
         Objective {
             problem,
             cases: self.cases.clone(),
+            loads: self.loads.clone(),
             combination: self.combination,
             skip: self.skip,
             base: self.base,
@@ -599,30 +582,7 @@ impl Objective {
     /// The combined objective of per-case objectives (in case order): weighted mean, or worst
     /// case over the operating cases of their realisations' mean.
     fn combine_cases(&self, per_case: &[f64]) -> f64 {
-        match self.combination {
-            Combination::WeightedMean => {
-                let (mut sum, mut weight) = (0.0, 0.0);
-                for (c, j) in self.cases.iter().zip(per_case) {
-                    sum += c.weight * j;
-                    weight += c.weight;
-                }
-                sum / weight
-            }
-            Combination::WorstCase => {
-                let n = self.cases.iter().map(|c| c.case).max().unwrap_or(0) + 1;
-                let mut sum = vec![0.0; n];
-                let mut count = vec![0usize; n];
-                for (c, j) in self.cases.iter().zip(per_case) {
-                    sum[c.case] += j;
-                    count[c.case] += 1;
-                }
-                sum.iter()
-                    .zip(&count)
-                    .filter(|(_, k)| **k > 0)
-                    .map(|(s, k)| s / *k as f64)
-                    .fold(f64::NEG_INFINITY, f64::max)
-            }
-        }
+        self.combination.combine(self.cases.iter().zip(per_case).map(|(c, j)| (c.case, c.weight, *j)))
     }
 
     /// Every case's indices and objective for `scales`.
@@ -646,13 +606,8 @@ impl Objective {
     /// over the cases' loads.
     pub fn constraints(&self, scales: Scales) -> Vec<f64> {
         let mut g: Vec<f64> = Vec::new();
-        let mut last: Option<&Vehicle> = None;
-        for c in self.cases.iter() {
-            if last.is_some_and(|v| *v == c.vehicle) {
-                continue;
-            }
-            last = Some(&c.vehicle);
-            let gc = self.constraints_of(&c.vehicle, scales);
+        for &i in self.loads.iter() {
+            let gc = self.constraints_of(&self.cases[i].vehicle, scales);
             if g.is_empty() {
                 g = gc;
             } else {

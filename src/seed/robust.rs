@@ -4,7 +4,7 @@
 //! the optimum moves when it is re-optimised on each realisation alone, and the comfort /
 //! road-holding Pareto front by a weight sweep over SLSQP.
 
-use super::objective::{CaseEvaluation, Combination, Evaluation, Objective};
+use super::objective::{CaseEvaluation, Evaluation, Objective};
 use super::optimise::{Optimum, Tolerance, optimise_from};
 use crate::foundation::characteristic::Scales;
 use crate::foundation::error::Result;
@@ -49,19 +49,12 @@ pub fn case_table(objective: &Objective, design: Scales) -> Vec<CaseComparison> 
             }
             let stat =
                 |f: &dyn Fn(&CaseEvaluation) -> f64| MeanInterval::of(&rows.iter().map(|e| f(e)).collect::<Vec<_>>());
-            let base_objective: f64 = objective.problem.weights[0]
-                + objective.problem.weights[1]
-                + if objective.problem.model == super::objective::Model::Half {
-                    objective.problem.weights[2]
-                } else {
-                    0.0
-                };
             let index = |base: bool| CaseIndex {
                 body_accel_wrms_m_s2: stat(&|e| if base { e.base } else { e.indices }.body_accel_wrms_m_s2),
                 dynamic_load_coefficient: stat(&|e| if base { e.base } else { e.indices }.dynamic_load_coefficient),
                 tyre_force_range_n: stat(&|e| if base { e.base } else { e.indices }.tyre_force_range_n),
                 roll_rms_rad: stat(&|e| if base { e.base } else { e.indices }.roll_rms_rad),
-                objective: stat(&|e| if base { base_objective } else { e.objective }),
+                objective: stat(&|e| if base { objective.combine_case(&e.base, &e.base) } else { e.objective }),
             };
             Some(CaseComparison { case: c, base: index(true), design: index(false) })
         })
@@ -81,17 +74,7 @@ fn per_realisation(
     ks.iter()
         .map(|&k| {
             let rows = evals.iter().filter(|e| e.realisation == k);
-            match objective.combination() {
-                Combination::WeightedMean => {
-                    let (mut s, mut w) = (0.0, 0.0);
-                    for e in rows {
-                        s += e.weight * value(e);
-                        w += e.weight;
-                    }
-                    s / w
-                }
-                Combination::WorstCase => rows.map(value).fold(f64::NEG_INFINITY, f64::max),
-            }
+            objective.combination().combine(rows.map(|e| (e.case, e.weight, value(e))))
         })
         .collect()
 }

@@ -16,39 +16,11 @@
 
 use super::ride::RideRecord;
 use crate::foundation::characteristic::Scales;
+pub use crate::foundation::objective::{Combination, RoadHolding};
 use crate::foundation::signal::iso2631::{FrequencyWeighter, Weighting};
+use crate::foundation::statistics::dynamic_load_coefficient;
 use crate::foundation::vehicle::AxlePosition;
 use serde::Serialize;
-
-/// The road-holding index.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum RoadHolding {
-    /// Tyre-load range max - min (N), the seed's I2.
-    Range,
-    /// Dynamic load coefficient std(F_z) / static F_z (Cebon 1999).
-    Dlc,
-}
-
-impl RoadHolding {
-    /// `range` or `dlc`.
-    pub fn name(self) -> &'static str {
-        match self {
-            RoadHolding::Range => "range",
-            RoadHolding::Dlc => "dlc",
-        }
-    }
-}
-
-/// How the per-case objectives combine.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Combine {
-    /// The case-weighted mean.
-    Mean,
-    /// The largest over the cases (weights ignored).
-    Worst,
-}
 
 /// The objective's settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -58,7 +30,7 @@ pub struct TransferSettings {
     /// The road-holding index.
     pub road_holding: RoadHolding,
     /// How cases combine.
-    pub combine: Combine,
+    pub combine: Combination,
     /// Spring-scale bounds the map is clipped into.
     pub spring_bounds: (f64, f64),
     /// Damper-scale bounds the map is clipped into.
@@ -71,8 +43,8 @@ impl Default for TransferSettings {
     fn default() -> Self {
         TransferSettings {
             weights: [1.0; 3],
-            road_holding: RoadHolding::Range,
-            combine: Combine::Mean,
+            road_holding: RoadHolding::TyreForceRange,
+            combine: Combination::WeightedMean,
             spring_bounds: (0.5, 2.0),
             damper_bounds: (0.3, 3.0),
         }
@@ -101,12 +73,6 @@ fn rms(x: &[f64]) -> f64 {
     (x.iter().map(|v| v * v).sum::<f64>() / x.len().max(1) as f64).sqrt()
 }
 
-fn std_dev(x: &[f64]) -> f64 {
-    let n = x.len().max(1) as f64;
-    let m = x.iter().sum::<f64>() / n;
-    (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / n).sqrt()
-}
-
 /// The indices of `axle` from `record` (see the module docs).
 pub fn ride_indices(record: &RideRecord, axle: AxlePosition, road_holding: RoadHolding) -> RideIndices {
     let n = record.len();
@@ -125,11 +91,11 @@ pub fn ride_indices(record: &RideRecord, axle: AxlePosition, road_holding: RoadH
     let holding = |i: usize| {
         let f = &record.tyre_load_n[i];
         match road_holding {
-            RoadHolding::Range => {
+            RoadHolding::TyreForceRange => {
                 let (lo, hi) = f.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
                 hi - lo
             }
-            RoadHolding::Dlc => std_dev(f) / record.static_tyre_load_n[i],
+            RoadHolding::DynamicLoadCoefficient => dynamic_load_coefficient(f, record.static_tyre_load_n[i]),
         }
     };
     RideIndices {
@@ -151,15 +117,9 @@ pub fn case_objective(i: &RideIndices, base: &RideIndices, axle: AxlePosition, w
     j
 }
 
-/// The per-case objectives `j` combined: the `weights`-weighted mean, or the largest.
-pub fn combine(j: &[f64], weights: &[f64], how: Combine) -> f64 {
-    match how {
-        Combine::Mean => {
-            let total: f64 = weights.iter().sum();
-            j.iter().zip(weights).map(|(j, w)| j * w).sum::<f64>() / total
-        }
-        Combine::Worst => j.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    }
+/// The per-case objectives `j` combined by `how` with the case `weights` (each its own case).
+pub fn combine(j: &[f64], weights: &[f64], how: Combination) -> f64 {
+    how.combine(j.iter().zip(weights).enumerate().map(|(c, (j, w))| (c, *w, *j)))
 }
 
 /// `n` values of one scale: `centre +- half_span` evenly, the window shifted (not squashed)
