@@ -89,6 +89,49 @@ pub fn paired_difference(a: &[f64], b: &[f64]) -> MeanInterval {
     MeanInterval::of(&d)
 }
 
+/// What a paired change of two designs amounts to at the 5 % level, given a practical threshold
+/// `h` (the largest change of no practical consequence, >= 0): *negligible* when the whole 95 %
+/// interval lies within `[-h, h]` (the change may be real, but it is too small to matter: an
+/// equivalence test in the manner of Schuirmann's two one-sided tests, J. Pharmacokin.
+/// Biopharm. 15, 1987); otherwise *significant* when the interval excludes zero, *not
+/// significant* when it holds zero.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChangeVerdict {
+    /// The whole interval lies within the practical threshold.
+    Negligible,
+    /// The interval excludes zero and reaches beyond the threshold.
+    Significant,
+    /// The interval holds zero and reaches beyond the threshold.
+    NotSignificant,
+}
+
+impl ChangeVerdict {
+    /// The verdict on the paired difference `d` against the threshold `h`; `None` without an
+    /// interval (a single realisation).
+    pub fn of(d: &MeanInterval, h: f64) -> Option<ChangeVerdict> {
+        if !d.half_width.is_finite() {
+            return None;
+        }
+        Some(if d.low() >= -h && d.high() <= h {
+            ChangeVerdict::Negligible
+        } else if d.above_zero() || d.below_zero() {
+            ChangeVerdict::Significant
+        } else {
+            ChangeVerdict::NotSignificant
+        })
+    }
+
+    /// The verdict in words: `significant`, `not significant`, `negligible`.
+    pub fn word(self) -> &'static str {
+        match self {
+            ChangeVerdict::Negligible => "negligible",
+            ChangeVerdict::Significant => "significant",
+            ChangeVerdict::NotSignificant => "not significant",
+        }
+    }
+}
+
 /// Smallest, largest, mean and sample standard deviation of `values`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Spread {

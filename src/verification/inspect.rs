@@ -148,10 +148,7 @@ pub fn constant_steer_gradients(v: &FullVehicle, single_track: &SingleTrack) -> 
 
 /// Static wheel loads FL, FR, RL, RR (N) by moments about the axles.
 pub fn static_wheel_loads_n(v: &Vehicle) -> [f64; 4] {
-    let g = GRAVITY_M_S2;
-    let f = 0.5 * (v.front.sprung_mass_kg + v.front.unsprung_mass_kg) * g;
-    let r = 0.5 * (v.rear.sprung_mass_kg + v.rear.unsprung_mass_kg) * g;
-    [f, f, r, r]
+    v.static_wheel_loads_n()
 }
 
 fn at_rest(v: &FullVehicle, options: SimOptions) -> Result<Simulation> {

@@ -79,6 +79,10 @@ pub struct Metrics {
     pub rollover: bool,
     /// Tyre-load range max - min per corner FL, FR, RL, RR (N).
     pub tyre_load_range_n: [f64; 4],
+    /// Dynamic load coefficient per corner FL, FR, RL, RR over the test section: the standard
+    /// deviation of the tyre load over the static wheel load (Cebon 1999; see
+    /// [`crate::foundation::statistics::dynamic_load_coefficient`]).
+    pub dynamic_load_coefficient: [f64; 4],
     /// ISO 2631-1 Wk-weighted RMS of body vertical acceleration at FL, FR, RL, RR and the
     /// driver's seat point (m/s^2).
     pub body_accel_wk_rms_m_s2: [f64; 5],
@@ -285,6 +289,11 @@ pub fn compute(vehicle: &Vehicle, course: &Course, t: &Telemetry) -> Metrics {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
         hi - lo
     });
+    let static_n = vehicle.static_wheel_loads_n();
+    let dynamic_load_coefficient = std::array::from_fn(|k| {
+        let loads: Vec<f64> = s.iter().map(|st| st.corners[k].tyre_force_n[2]).collect();
+        crate::foundation::statistics::dynamic_load_coefficient(&loads, static_n[k])
+    });
     let points = [
         [g.cg_to_front_axle_m, 0.5 * vehicle.front.track_m],
         [g.cg_to_front_axle_m, -0.5 * vehicle.front.track_m],
@@ -323,6 +332,7 @@ pub fn compute(vehicle: &Vehicle, course: &Course, t: &Telemetry) -> Metrics {
         two_wheel_lift: max_two_wheel_lift_m >= TWO_WHEEL_LIFT_M,
         rollover: t.ending == Ending::Rollover,
         tyre_load_range_n,
+        dynamic_load_coefficient,
         body_accel_wk_rms_m_s2,
         body_accel_psd: body[..4].iter().map(|x| psd(x, fs)).collect(),
         wheel_accel_psd: wheel.iter().map(|x| psd(x, fs)).collect(),
