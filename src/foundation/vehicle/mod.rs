@@ -188,8 +188,8 @@ impl Vehicle {
     /// Static wheel loads FL, FR, RL, RR (N) by moments about the axles: half of each axle's
     /// sprung and unsprung weight per wheel.
     pub fn static_wheel_loads_n(&self) -> [f64; 4] {
-        let f = 0.5 * (self.front.sprung_mass_kg + self.front.unsprung_mass_kg) * GRAVITY_M_S2;
-        let r = 0.5 * (self.rear.sprung_mass_kg + self.rear.unsprung_mass_kg) * GRAVITY_M_S2;
+        let [front_kg, rear_kg] = self.axle_loads_kg();
+        let [f, r] = [0.5 * front_kg * GRAVITY_M_S2, 0.5 * rear_kg * GRAVITY_M_S2];
         [f, f, r, r]
     }
 
