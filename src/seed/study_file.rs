@@ -430,6 +430,20 @@ impl Study {
         v * self.spec.duration_s
     }
 
+    /// The load cases the study's operating cases use, each once, in the file's order; empty
+    /// when it has none (the vehicle as its file gives it).
+    pub fn load_cases(&self) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for c in &self.cases {
+            if let Some(l) = &c.load_case
+                && !names.contains(l)
+            {
+                names.push(l.clone());
+            }
+        }
+        names
+    }
+
     /// The road spec of `road` for realisation `k` (seed `seed + k`).
     pub fn road_spec(&self, road: usize, k: usize) -> RoadSpec {
         let r = &self.spec.road[road];

@@ -17,8 +17,10 @@ pub fn default_manoeuvres() -> Vec<PathBuf> {
     ["manoeuvres/ride.toml", "manoeuvres/iso3888-1.toml", "manoeuvres/fishhook.toml"].map(PathBuf::from).to_vec()
 }
 
-/// Road realisations a rough-road manoeuvre runs on in `verify` and `study` by default.
-pub const DEFAULT_REALISATIONS: usize = 3;
+/// Road realisations a rough-road manoeuvre runs on in `verify` and `study` by default: five
+/// give the paired change a Student-t interval on 4 degrees of freedom (t = 2.776; with three,
+/// t = 4.303 widens it by half again).
+pub const DEFAULT_REALISATIONS: usize = 5;
 
 /// Most realisations one comparison may ask for.
 pub const MAX_REALISATIONS: usize = 20;
@@ -62,6 +64,78 @@ impl Comparison {
     }
 }
 
+/// The verification in one load case: every manoeuvre compared with the vehicle in that load.
+#[derive(Debug, Clone)]
+pub struct CaseComparison {
+    /// The load case (`[[load_case]]` name); `None`: the vehicle as its file gives it.
+    pub load_case: Option<String>,
+    /// The vehicle in this load with its default curves.
+    pub vehicle: Vehicle,
+    /// Every manoeuvre compared, in the order given.
+    pub comparisons: Vec<Comparison>,
+}
+
+impl CaseComparison {
+    /// The load case's name, or `as built` for the vehicle as its file gives it.
+    pub fn name(&self) -> &str {
+        self.load_case.as_deref().unwrap_or("as built")
+    }
+
+    /// Total mass of the vehicle in this load (kg).
+    pub fn mass_kg(&self) -> f64 {
+        self.vehicle.spec.mass.total_kg
+    }
+}
+
+/// The load cases `verify` runs by default: the vehicle file's lightest and heaviest
+/// `[[load_case]]` by payload (on the shipped van `kerb + driver` and `full payload`: the
+/// empty van and the van at its gross vehicle mass), in the file's order; one when the file has
+/// one; none (the vehicle as built) when it has none.
+pub fn default_load_cases(vehicle: &Vehicle) -> Vec<String> {
+    let cases = &vehicle.reference_spec().load_case;
+    let by_payload = |pick: fn(f64, f64) -> bool| {
+        cases.iter().enumerate().reduce(|a, b| if pick(b.1.payload_kg, a.1.payload_kg) { b } else { a }).map(|c| c.0)
+    };
+    let (Some(light), Some(heavy)) = (by_payload(|b, a| b < a), by_payload(|b, a| b > a)) else {
+        return Vec::new();
+    };
+    let mut picked = vec![light.min(heavy), light.max(heavy)];
+    picked.dedup();
+    picked.into_iter().map(|i| cases[i].name.clone()).collect()
+}
+
+/// The vehicle in each load case of `names` (the vehicle as given when empty), all checked
+/// before any run: an unknown name is the vehicle file's `load_case` error listing its cases.
+pub fn load_case_vehicles(vehicle: &Vehicle, names: &[String]) -> Result<Vec<(Option<String>, Vehicle)>> {
+    if names.is_empty() {
+        return Ok(vec![(None, vehicle.clone())]);
+    }
+    names.iter().map(|name| Ok((Some(name.clone()), vehicle.with_load_case(name)?))).collect()
+}
+
+/// [`compare`] in each of the load cases `load_cases` of `vehicle` (the vehicle as given when
+/// empty), the optimised curves applied to the vehicle in that load; the cases in parallel.
+pub fn compare_load_cases(
+    vehicle: &Vehicle,
+    curves: &CurvesFile,
+    manoeuvres: &[PathBuf],
+    realisations: usize,
+    load_cases: &[String],
+) -> Result<Vec<CaseComparison>> {
+    check_realisations(realisations)?;
+    let cases = load_case_vehicles(vehicle, load_cases)?;
+    // The URDF and the tyre file read once for every load case and both designs.
+    let full = FullVehicle::load(vehicle)?;
+    cases
+        .into_par_iter()
+        .map(|(load_case, v)| {
+            let loaded = full.with_vehicle(v.clone())?;
+            let comparisons = compare_full(&loaded, curves, manoeuvres, realisations)?;
+            Ok(CaseComparison { load_case, vehicle: v, comparisons })
+        })
+        .collect()
+}
+
 /// Checks a comparison's road realisations: 1 to [`MAX_REALISATIONS`]; the error is at the
 /// command-line key `realisations` ([`Error::argument`]).
 pub fn check_realisations(realisations: usize) -> Result<()> {
@@ -86,9 +160,17 @@ pub fn compare(
 ) -> Result<Vec<Comparison>> {
     check_realisations(realisations)?;
     // The URDF and the tyre file read once for every run of both designs.
-    let full = FullVehicle::load(vehicle)?;
-    let optimised = full.with_vehicle(curves.apply(vehicle))?;
-    let vehicle = &full;
+    compare_full(&FullVehicle::load(vehicle)?, curves, manoeuvres, realisations)
+}
+
+/// [`compare`] of a loaded full vehicle.
+fn compare_full(
+    vehicle: &FullVehicle,
+    curves: &CurvesFile,
+    manoeuvres: &[PathBuf],
+    realisations: usize,
+) -> Result<Vec<Comparison>> {
+    let optimised = vehicle.with_vehicle(curves.apply(vehicle))?;
     manoeuvres
         .iter()
         .map(|file| {
