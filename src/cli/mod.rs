@@ -118,6 +118,20 @@ impl VehicleArgs {
     }
 }
 
+/// The vehicle arguments of a command that runs several load cases (`verify`): the vehicle file
+/// and the load cases to run it in.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LoadCasesArgs {
+    /// Vehicle file.
+    #[arg(long, default_value = "vehicles/van.toml")]
+    vehicle: PathBuf,
+    /// Load case of the vehicle file (`[[load_case]]` name) to run in; repeat for more
+    /// [default: the file's lightest and heaviest, on the van "kerb + driver" and "full payload";
+    /// the vehicle as written when it has none].
+    #[arg(long = "load-case", value_name = "NAME")]
+    load_cases: Vec<String>,
+}
+
 /// [`VehicleArgs`] and the optimised curves to apply, when given (`inspect`, `run`, `check`).
 #[derive(Debug, Clone, clap::Args)]
 pub struct DesignArgs {

@@ -199,6 +199,10 @@ pub struct StudyArgs {
     /// Road realisations of each rough-road verification manoeuvre (1 to 20).
     #[arg(long, default_value_t = ridelab::verification::procedure::compare::DEFAULT_REALISATIONS)]
     realisations: usize,
+    /// ESC on or off in the verification runs, overriding the vehicle file's
+    /// `[full_vehicle.esc]` [default: the file's].
+    #[arg(long, value_enum)]
+    esc: Option<super::EscSwitch>,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -303,6 +307,7 @@ pub fn run_study(a: StudyArgs) -> Result<()> {
         a.vehicle.as_deref(),
         a.n,
         a.realisations,
+        super::EscSwitch::on(a.esc),
         &a.out,
         &progress(a.json),
     )?;

@@ -50,14 +50,3 @@ pub fn with_esc(vehicle: Vehicle, esc: Option<bool>) -> Result<Vehicle> {
     }
     Ok(v)
 }
-
-/// `vehicle` with its ESC off, for `verify` and `study`: their ESC switch and ESC reports are
-/// not built yet (verification per load case with ESC on and off is the next step), so they run
-/// as before the ESC was modelled and their outputs are unchanged.
-pub fn without_esc(vehicle: &Vehicle) -> Vehicle {
-    let mut v = vehicle.clone();
-    if let Some(e) = v.spec.full_vehicle.as_mut().and_then(|f| f.esc.as_mut()) {
-        e.enabled = false;
-    }
-    v
-}

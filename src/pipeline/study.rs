@@ -9,7 +9,9 @@ use crate::foundation::progress::Progress;
 use crate::report::study::{summary_json, write_study, write_summary};
 use crate::seed::study::Study;
 use crate::seed::study_file::Study as StudyFile;
-use crate::verification::procedure::compare::{Comparison, compare, default_manoeuvres};
+use crate::verification::procedure::compare::{
+    LoadCaseComparison, compare_load_cases, default_manoeuvres, load_case_vehicles,
+};
 use crate::verification::procedure::transfer::{MapSpec, TransferCase, TransferMap, TransferSettings, transfer_map};
 use std::path::Path;
 
@@ -22,20 +24,22 @@ pub struct StudyReport {
     /// The full-vehicle maps of both axles around the lumped optimum, when the study asks and the
     /// vehicle has full-vehicle data.
     pub transfer: Vec<TransferMap>,
-    /// The verification, when the vehicle has full-vehicle data.
-    pub comparisons: Option<Vec<Comparison>>,
+    /// The verification in each load case of the study file, when the vehicle has full-vehicle
+    /// data.
+    pub comparisons: Option<Vec<LoadCaseComparison>>,
     /// The study's `summary.json`.
     pub summary: serde_json::Value,
 }
 
 /// Runs the study file `study_path` (its vehicle replaced by `vehicle_override`, its grid by
-/// `grid_n`, when given), with the verification manoeuvres on `realisations` road realisations,
-/// writing everything into `out` (staged: complete or not at all).
+/// `grid_n`, when given), with the verification manoeuvres on `realisations` road realisations
+/// in every load case its operating cases use, ESC as `esc` asks ([`super::with_esc`]), writing everything into `out` (staged: complete or not at all).
 pub fn study(
     study_path: &Path,
     vehicle_override: Option<&Path>,
     grid_n: Option<usize>,
     realisations: usize,
+    esc: Option<bool>,
     out: &Path,
     progress: &Progress,
 ) -> Result<StudyReport> {
@@ -47,7 +51,8 @@ pub fn study(
     if let Some(n) = grid_n {
         file.spec.grid_n = n;
     }
-    let vehicle = file.vehicle.clone();
+    // `--esc on` on a vehicle without ESC fails before the lumped study runs.
+    let vehicle = super::with_esc(file.vehicle.clone(), esc)?;
     let vehicle_path = vehicle.path.clone();
     let vehicle_path = vehicle_path.as_path();
     let study = crate::seed::study::run(&file, progress)?;
@@ -60,14 +65,11 @@ pub fn study(
     }
     let curves_path = out.join("optimised.toml");
     let comparisons = if vehicle.spec.full_vehicle.is_some() {
-        let comparisons = compare(&super::without_esc(&vehicle), &study.curves, &default_manoeuvres(), realisations)?;
-        crate::report::verify::write_all(
-            &dir.join("verify"),
-            (vehicle_path, &vehicle),
-            (&curves_path, &study.curves),
-            &comparisons,
-        )?;
-        Some(comparisons)
+        let cases = load_case_vehicles(&vehicle, &file.load_cases())?;
+        let cases = super::verify::esc_cases(cases, esc)?;
+        let cases = compare_load_cases(&cases, &study.curves, &default_manoeuvres(), realisations)?;
+        crate::report::verify::write_all(&dir.join("verify"), vehicle_path, (&curves_path, &study.curves), &cases)?;
+        Some(cases)
     } else {
         None
     };

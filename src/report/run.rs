@@ -8,6 +8,7 @@ use crate::foundation::vehicle::Vehicle;
 use crate::report::plot::{Axes, Series, line_plot, line_plot_marked, psd_band};
 use crate::report::recording::{Overlay, Recording, SCENE_EVERY, run_blueprint_with_esc};
 use crate::verification::manoeuvre::{Course, Manoeuvre, Plan, SearchGoal, Telemetry};
+use crate::verification::metrics::SPIN_OUT_SIDESLIP_DEG;
 use crate::verification::metrics::{Metrics, StepResponse, Verdict};
 use crate::verification::procedure::{Outcome, RunLabel, RunResult, RunSink, SeriesResult, SpeedSearchResult};
 use crate::verification::sim::{CORNERS, VehicleState};
@@ -470,9 +471,16 @@ fn push_verdicts(out: &mut Vec<String>, verdicts: &[Verdict]) {
 /// One row per speed: measured entry speed, ending, two-wheel lift, the verdict and the cones
 /// hit; then the result against the required speed.
 fn push_search(out: &mut Vec<String>, s: &SpeedSearchResult) {
+    let esc = s.runs.iter().any(|r| r.esc.is_some());
     out.push(format!(
-        "  {:<11} {:>12} {:<11} {:>9} {:>8}  result",
-        "entry speed", "measured", "ending", "lift (m)", "roll"
+        "  {:<11} {:>12} {:<11} {:>9} {:>8} {:>12}{}  result",
+        "entry speed",
+        "measured",
+        "ending",
+        "lift (m)",
+        "roll",
+        "sideslip",
+        if esc { format!("  {:<37}", "ESC") } else { String::new() }
     ));
     for r in &s.runs {
         let measured =
@@ -482,13 +490,18 @@ fn push_search(out: &mut Vec<String>, s: &SpeedSearchResult) {
             let cones: Vec<String> = r.cone_hits.iter().map(|h| h.cone.label()).collect();
             result += &format!("; cones hit: {}", cones.join(", "));
         }
+        if r.max_abs_sideslip_deg > SPIN_OUT_SIDESLIP_DEG {
+            result += &format!("; SPIN-OUT (sideslip over {SPIN_OUT_SIDESLIP_DEG:.0} deg)");
+        }
         out.push(format!(
-            "  {:<11} {:>12} {:<11} {:>9.4} {:>4.1} deg  {}",
+            "  {:<11} {:>12} {:<11} {:>9.4} {:>4.1} deg {:>8.1} deg{}  {}",
             r.speed.label(),
             measured,
             r.ending,
             r.max_two_wheel_lift_m,
             r.max_abs_roll_deg,
+            r.max_abs_sideslip_deg,
+            if esc { format!("  {:<37}", r.esc.map_or_else(|| "-".to_string(), |e| e.text())) } else { String::new() },
             result
         ));
     }
@@ -510,22 +523,30 @@ fn push_search(out: &mut Vec<String>, s: &SpeedSearchResult) {
 /// One row per amplitude and direction: ending, the FMVSS 126 measures, two-wheel lift, and the
 /// verdict with the criteria that failed; then the verdict per direction and over both.
 fn push_series(out: &mut Vec<String>, s: &SeriesResult) {
+    let esc = s.runs.iter().any(|r| r.esc.is_some());
     out.push(format!(
-        "  {:<26} {:<11} {:>10} {:>10} {:>13} {:>10}  result",
-        "amplitude", "ending", "ratio 1.00", "ratio 1.75", "lat. 1.07 (m)", "lift (m)"
+        "  {:<26} {:<11} {:>10} {:>10} {:>13} {:>10}{}  result",
+        "amplitude",
+        "ending",
+        "ratio 1.00",
+        "ratio 1.75",
+        "lat. 1.07 (m)",
+        "lift (m)",
+        if esc { format!("  {:<37}", "ESC") } else { String::new() }
     ));
     for r in &s.runs {
         let f = r.fmvss126.as_ref();
         let num = |x: Option<f64>| x.map_or_else(|| "-".to_string(), |x| format!("{x:.3}"));
         let failed: Vec<&str> = r.verdicts.iter().filter(|v| !v.pass).map(|v| v.criterion.as_str()).collect();
         out.push(format!(
-            "  {:<26} {:<11} {:>10} {:>10} {:>13} {:>10.4}  {}",
+            "  {:<26} {:<11} {:>10} {:>10} {:>13} {:>10.4}{}  {}",
             r.amplitude.label(),
             r.ending,
             num(f.map(|f| f.yaw_rate_ratio_1_00_s)),
             num(f.map(|f| f.yaw_rate_ratio_1_75_s)),
             num(f.map(|f| f.lateral_displacement_1_07_s_m)),
             r.max_two_wheel_lift_m,
+            if esc { format!("  {:<37}", r.esc.map_or_else(|| "-".to_string(), |e| e.text())) } else { String::new() },
             if r.pass { "pass".to_string() } else { format!("FAIL ({})", failed.join(", ")) }
         ));
     }

@@ -215,11 +215,11 @@ pub fn write_study(
 
 /// The study's `summary.json`: per axle its summary ([`axle_json`]) with the full-vehicle map
 /// around its optimum when there is one, and the verification's headline metrics per manoeuvre
-/// when it ran ([`crate::report::verify::comparisons_json`]).
+/// when it ran ([`crate::report::verify::verification_json`]).
 pub fn summary_json(
     study: &Study,
     transfer: &[crate::verification::procedure::transfer::TransferMap],
-    comparisons: Option<&[crate::verification::procedure::compare::Comparison]>,
+    comparisons: Option<&[crate::verification::procedure::compare::LoadCaseComparison]>,
 ) -> serde_json::Value {
     let mut summary = serde_json::Map::new();
     for a in &study.axles {
@@ -230,7 +230,7 @@ pub fn summary_json(
         summary.insert(a.axle().name().to_string(), j);
     }
     if let Some(comparisons) = comparisons {
-        summary.insert("verification".to_string(), crate::report::verify::comparisons_json(comparisons));
+        summary.insert("verification".to_string(), crate::report::verify::verification_json(comparisons));
     }
     serde_json::Value::Object(summary)
 }

@@ -27,6 +27,7 @@
 //! | manoeuvre runs, courses, metrics | [`manoeuvre`] |
 //! | Rerun recordings decoded | [`recording`] |
 //! | the binary end to end, each command's happy path and bad flags | [`cli`] |
+//! | `verify` in load cases, paired verdicts, the rollover headline | [`verify`] |
 //! | hostile input found by hand | [`hostile`] |
 //! | the mutation fuzzer over every parser | [`fuzz`] |
 //!
@@ -56,3 +57,4 @@ mod study;
 mod study_outputs;
 mod transfer;
 mod tyre;
+mod verify;

@@ -163,10 +163,11 @@ fn iso3888_1_headline_metrics_come_from_the_lane_change_not_the_stop() {
 }
 
 #[test]
-fn verify_runs_both_designs_on_the_same_road_realisations_and_flags_changes_within_scatter() {
+fn verify_runs_both_designs_on_the_same_road_realisations_and_pairs_their_changes() {
     use ridelab::foundation::characteristic::Scales;
     use ridelab::foundation::curves::{AxleCurves, CurvesFile};
-    use ridelab::report::verify::scatter_rows;
+    use ridelab::foundation::statistics::ChangeVerdict;
+    use ridelab::report::verify::change_rows;
     use ridelab::verification::procedure::compare::compare;
     let v = van();
     let mut curves = CurvesFile { vehicle: "vehicles/van.toml".into(), ..Default::default() };
@@ -188,15 +189,14 @@ fn verify_runs_both_designs_on_the_same_road_realisations_and_flags_changes_with
             b.1.body_accel_wk_rms_m_s2[4] - b.0.body_accel_wk_rms_m_s2[4]
         );
     }
-    // The flag by hand: the change of the means against the wider min-to-max range.
-    for r in scatter_rows(c) {
-        let scatter = (r.default_range[1] - r.default_range[0]).max(r.optimised_range[1] - r.optimised_range[0]);
-        let change = r.optimised_mean - r.default_mean;
-        assert_eq!(r.within_scatter, change != 0.0 && change.abs() <= scatter, "{}", r.label);
-    }
-    // Softer front curves: the seat's Wk a_w falls by more than the roads scatter it.
-    let seat = scatter_rows(c).into_iter().find(|r| r.label.contains("RMS seat")).unwrap();
-    assert!(seat.optimised_mean < seat.default_mean && !seat.within_scatter, "{seat:?}");
+    // Softer front curves: the seat's Wk a_w falls, the paired interval wholly below minus 5 %
+    // of the default (beyond the practical threshold): significant.
+    let seat = change_rows(c).into_iter().find(|r| r.label.contains("RMS seat")).unwrap();
+    assert_eq!(seat.verdict, Some(ChangeVerdict::Significant), "{seat:?}");
+    assert!(seat.change.high() < -0.05 * seat.default_mean, "{seat:?}");
+    // No cone on the ride test, the same zero for both designs: negligible.
+    let cones = change_rows(c).into_iter().find(|r| r.label == "cone hits").unwrap();
+    assert_eq!((cones.change.mean, cones.verdict), (0.0, Some(ChangeVerdict::Negligible)));
 }
 
 #[test]
@@ -232,8 +232,10 @@ fn verify_compares_default_and_optimised_curves_and_writes_the_report() {
     let mut curves = CurvesFile { vehicle: "vehicles/van.toml".into(), ..Default::default() };
     curves.front = Some(AxleCurves::new("quarter", &v.spec.front, Scales { spring: 0.83, damper: 0.6 }, 2.0, 1.84));
     let files = [std::path::PathBuf::from("manoeuvres/ride.toml")];
-    let c = ridelab::verification::procedure::compare::compare(&v, &curves, &files, 1).unwrap();
-    assert_eq!(c.len(), 1);
+    let cases = ridelab::verification::procedure::compare::compare_load_cases(&[(None, v.clone())], &curves, &files, 1)
+        .unwrap();
+    let c = &cases[0].comparisons;
+    assert_eq!((cases.len(), c.len()), (1, 1));
     let (d, o) = (&c[0].default.metrics, &c[0].optimised.metrics);
     assert!(
         o.body_accel_wk_rms_m_s2[0] < d.body_accel_wk_rms_m_s2[0],
@@ -242,10 +244,12 @@ fn verify_compares_default_and_optimised_curves_and_writes_the_report() {
         d.body_accel_wk_rms_m_s2
     );
     let dir = std::env::temp_dir().join(format!("ridelab-verify-{}", std::process::id()));
-    ridelab::report::verify::write_report(&dir, Path::new("vehicles/van.toml"), Path::new("optimised.toml"), &c)
+    ridelab::report::verify::write_report(&dir, Path::new("vehicles/van.toml"), Path::new("optimised.toml"), &cases)
         .unwrap();
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(md.contains("| metric | default | optimised | change |") && md.contains("max \\|roll\\| (deg)"));
+    // One realisation: the changes have no interval and no verdict, and the rows say so.
+    assert!(md.contains("| one realisation: no interval |"), "{md}");
     for f in
         ["ride_roll.svg", "ride_roll_rate.svg", "ride_yaw_rate.svg", "ride_psd_body_fl.svg", "ride_psd_wheel_rr.svg"]
     {
@@ -958,6 +962,8 @@ fn speed_run(index: usize, kmh: f64, pass: bool) -> SpeedRun {
         max_two_wheel_lift_m: 0.0,
         rollover: false,
         max_abs_roll_deg: 1.0,
+        max_abs_sideslip_deg: 1.0,
+        esc: None,
         verdicts: vec![verdict],
         pass,
     }

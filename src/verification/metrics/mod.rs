@@ -25,6 +25,11 @@ use serde::Serialize;
 /// Two-wheel lift threshold, NHTSA: 2 in (m).
 pub const TWO_WHEEL_LIFT_M: f64 = 0.0508;
 
+/// Sideslip beyond which a run counts as a spin-out (deg): far past the 5-10 deg of a vehicle at
+/// its handling limit; issue 17 asks that no fishhook run with ESC on exceeds it. A run that spun
+/// out measures a slide, not the design's roll, and ranks no design.
+pub const SPIN_OUT_SIDESLIP_DEG: f64 = 20.0;
+
 /// A cone that the vehicle's footprint touched.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ConeHit {
@@ -99,10 +104,57 @@ pub struct Metrics {
     pub steering_amplitude_deg: Option<f64>,
     /// FMVSS 126 measures of a sine-with-dwell run.
     pub fmvss126: Option<Fmvss126>,
+    /// What the ESC did over the whole run; `None` without an ESC (or with it off).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub esc: Option<EscIntervention>,
     /// ISO 7401 measures of a step-steer run.
     pub step_response: Option<StepResponse>,
     /// ISO 4138 understeer and roll gradients of a constant-radius run.
     pub constant_radius: Option<SteadyStateHandling>,
+}
+
+/// The ESC's intervention over a run (FMVSS 126 S5.2 asks for the ESC's activity; the issue's
+/// report asks for its peak brake torque and its time active).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct EscIntervention {
+    /// Largest ESC brake torque on any wheel, after the actuator (N m).
+    pub peak_brake_torque_n_m: f64,
+    /// Time the ESC braked a wheel, requested a yaw moment or mitigated a roll-over (s).
+    pub active_s: f64,
+    /// Time the roll-over mitigation braked (s).
+    pub rom_s: f64,
+    /// First time the ESC acted (s from the start of the run); `None`: it never did.
+    pub first_active_s: Option<f64>,
+}
+
+impl EscIntervention {
+    /// The intervention over the samples of `t`, each sample standing for one telemetry step;
+    /// `None` when no sample carries an ESC read-out.
+    pub fn of(t: &Telemetry) -> Option<EscIntervention> {
+        let mut e: Option<EscIntervention> = None;
+        for st in &t.states {
+            let Some(r) = st.esc else { continue };
+            let i = e.get_or_insert_with(EscIntervention::default);
+            i.peak_brake_torque_n_m = r.torque_n_m.iter().fold(i.peak_brake_torque_n_m, |m, v| m.max(*v));
+            if r.active() {
+                i.active_s += t.dt_s;
+                i.first_active_s.get_or_insert(st.t_s);
+            }
+            if r.rom {
+                i.rom_s += t.dt_s;
+            }
+        }
+        e
+    }
+
+    /// `peak 2560 N m, active 3.90 s, ROM 2.10 s` (ROM: roll-over mitigation), or `idle`.
+    pub fn text(&self) -> String {
+        if self.first_active_s.is_none() {
+            return "idle".to_string();
+        }
+        let rom = if self.rom_s > 0.0 { format!(", ROM {:.2} s", self.rom_s) } else { String::new() };
+        format!("peak {:.0} N m, active {:.2} s{rom}", self.peak_brake_torque_n_m, self.active_s)
+    }
 }
 
 /// Whether the run went through what its manoeuvre measures: a lane-change course, when the
@@ -339,12 +391,19 @@ pub fn compute(vehicle: &Vehicle, course: &Course, t: &Telemetry) -> Metrics {
         handwheel_at_0_3g_deg: handwheel_at_0_3g(t),
         steering_amplitude_deg: t.amplitude_rad.map(f64::to_degrees),
         fmvss126: fmvss126::measure(t),
+        esc: EscIntervention::of(t),
         step_response: step_response(t),
         constant_radius: iso4138::constant_radius(vehicle, course, t),
     }
 }
 
 impl Metrics {
+    /// The vehicle spun out: its largest |sideslip| over the whole run (above 5 m/s) exceeded
+    /// [`SPIN_OUT_SIDESLIP_DEG`].
+    pub fn spun_out(&self) -> bool {
+        self.whole_run.max_abs_sideslip_deg > SPIN_OUT_SIDESLIP_DEG
+    }
+
     /// The scalar metrics as a JSON object (no PSD arrays).
     pub fn headline(&self) -> serde_json::Value {
         serde_json::json!({

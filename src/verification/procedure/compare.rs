@@ -66,7 +66,7 @@ impl Comparison {
 
 /// The verification in one load case: every manoeuvre compared with the vehicle in that load.
 #[derive(Debug, Clone)]
-pub struct CaseComparison {
+pub struct LoadCaseComparison {
     /// The load case (`[[load_case]]` name); `None`: the vehicle as its file gives it.
     pub load_case: Option<String>,
     /// The vehicle in this load with its default curves.
@@ -75,7 +75,7 @@ pub struct CaseComparison {
     pub comparisons: Vec<Comparison>,
 }
 
-impl CaseComparison {
+impl LoadCaseComparison {
     /// The load case's name, or `as built` for the vehicle as its file gives it.
     pub fn name(&self) -> &str {
         self.load_case.as_deref().unwrap_or("as built")
@@ -113,25 +113,24 @@ pub fn load_case_vehicles(vehicle: &Vehicle, names: &[String]) -> Result<Vec<(Op
     names.iter().map(|name| Ok((Some(name.clone()), vehicle.with_load_case(name)?))).collect()
 }
 
-/// [`compare`] in each of the load cases `load_cases` of `vehicle` (the vehicle as given when
-/// empty), the optimised curves applied to the vehicle in that load; the cases in parallel.
+/// [`compare`] in each load case of `cases` (from [`load_case_vehicles`], ESC set as the run
+/// asks), the optimised curves applied to the vehicle in that load; the URDF and the tyre file
+/// read once for all; the cases in parallel.
 pub fn compare_load_cases(
-    vehicle: &Vehicle,
+    cases: &[(Option<String>, Vehicle)],
     curves: &CurvesFile,
     manoeuvres: &[PathBuf],
     realisations: usize,
-    load_cases: &[String],
-) -> Result<Vec<CaseComparison>> {
+) -> Result<Vec<LoadCaseComparison>> {
     check_realisations(realisations)?;
-    let cases = load_case_vehicles(vehicle, load_cases)?;
-    // The URDF and the tyre file read once for every load case and both designs.
-    let full = FullVehicle::load(vehicle)?;
+    let Some((_, first)) = cases.first() else { return Ok(Vec::new()) };
+    let full = FullVehicle::load(first)?;
     cases
-        .into_par_iter()
+        .par_iter()
         .map(|(load_case, v)| {
             let loaded = full.with_vehicle(v.clone())?;
             let comparisons = compare_full(&loaded, curves, manoeuvres, realisations)?;
-            Ok(CaseComparison { load_case, vehicle: v, comparisons })
+            Ok(LoadCaseComparison { load_case: load_case.clone(), vehicle: v.clone(), comparisons })
         })
         .collect()
 }

@@ -61,6 +61,12 @@ pub struct SpeedRun {
     pub rollover: bool,
     /// Largest |roll angle| (deg).
     pub max_abs_roll_deg: f64,
+    /// Largest |sideslip| at the CoG over the whole run, above 5 m/s (deg): a run beyond
+    /// [`SPIN_OUT_SIDESLIP_DEG`] spun out.
+    pub max_abs_sideslip_deg: f64,
+    /// What the ESC did (`None`: no ESC, or ESC off).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub esc: Option<crate::verification::metrics::EscIntervention>,
     /// The criteria at this speed.
     pub verdicts: Vec<Verdict>,
     /// Every criterion passed.
@@ -80,6 +86,8 @@ impl SpeedRun {
             max_two_wheel_lift_m: m.max_two_wheel_lift_m,
             rollover: m.rollover,
             max_abs_roll_deg: m.max_abs_roll_deg,
+            max_abs_sideslip_deg: m.whole_run.max_abs_sideslip_deg,
+            esc: m.esc,
             pass: verdicts.iter().all(|v| v.pass),
             verdicts,
         }

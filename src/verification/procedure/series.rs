@@ -107,6 +107,9 @@ pub struct SeriesRun {
     pub max_abs_roll_deg: f64,
     /// FMVSS 126 measures (`None` when the run ended before they could be taken).
     pub fmvss126: Option<Fmvss126>,
+    /// What the ESC did (`None`: no ESC, or ESC off).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub esc: Option<crate::verification::metrics::EscIntervention>,
     /// The criteria at this amplitude.
     pub verdicts: Vec<Verdict>,
     /// Every criterion passed.
@@ -124,6 +127,7 @@ impl SeriesRun {
             max_two_wheel_lift_m: m.max_two_wheel_lift_m,
             max_abs_roll_deg: m.max_abs_roll_deg,
             fmvss126: m.fmvss126,
+            esc: m.esc,
             pass: verdicts.iter().all(|v| v.pass),
             verdicts,
         }
