@@ -262,6 +262,57 @@ fn with_esc_the_van_passes_fmvss_126_and_the_csv_gives_the_reported_ratios() {
                 r["dir"]
             );
             assert!(g1 <= 0.35 && g2 <= 0.20);
+            // The reported ESC intervention against the csv's ESC columns (1 kHz: every step).
+            let (peak, active) = esc_from_csv(&out.join(r["dir"].as_str().unwrap()).join("telemetry.csv"));
+            let e = &r["esc"];
+            assert!((e["peak_brake_torque_n_m"].as_f64().unwrap() - peak).abs() < 1e-6, "{label}: {e} vs {peak}");
+            assert!((e["active_s"].as_f64().unwrap() - active).abs() <= 0.0015, "{label}: {e} vs {active} s");
+        }
+    }
+}
+
+/// The ESC's peak brake torque (N m) and time active (s) from a 1 kHz `telemetry.csv`: a row is
+/// active when the mode is not idle, roll-over mitigation brakes, or a wheel has ESC torque.
+fn esc_from_csv(path: &Path) -> (f64, f64) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let torques = ["fl_esc_brake_n_m", "fr_esc_brake_n_m", "rl_esc_brake_n_m", "rr_esc_brake_n_m"].map(col);
+    let (mode, rom) = (col("esc_mode"), col("esc_rom"));
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    let dt = rows[1][0] - rows[0][0];
+    let peak = rows.iter().flat_map(|r| torques.map(|c| r[c])).fold(0.0, f64::max);
+    let active = rows.iter().filter(|r| r[mode] != 0.0 || r[rom] != 0.0 || torques.iter().any(|&c| r[c] > 0.0)).count();
+    (peak, active as f64 * dt)
+}
+
+#[test]
+fn with_esc_the_van_does_not_spin_out_in_the_fishhook_empty_or_at_gross_vehicle_mass() {
+    // Issue 17: with ESC on, no fishhook run of the van as delivered exceeds 20 deg of sideslip
+    // (SPIN_OUT_SIDESLIP_DEG), at kerb + driver and at full payload, 35 to 50 mph.
+    let dir = tmp("fishhook");
+    for load in ["kerb + driver", "full payload"] {
+        let out = dir.join(load.replace(' ', "-"));
+        let o = ridelab_ok(&[
+            "run",
+            "manoeuvres/fishhook.toml",
+            "--load-case",
+            load,
+            "--out",
+            out.to_str().unwrap(),
+            "--no-recording",
+        ]);
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(!stdout.contains("SPIN-OUT"), "{load}:\n{stdout}");
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        let runs = j["speed_search"].as_array().unwrap_or_else(|| panic!("{j}"));
+        assert_eq!(runs.len(), 5, "{load}: every speed run");
+        for r in runs {
+            let beta = r["max_abs_sideslip_deg"].as_f64().unwrap();
+            assert!(beta < ridelab::verification::metrics::SPIN_OUT_SIDESLIP_DEG, "{load} {}: {beta} deg", r["dir"]);
+            assert!(r["esc"]["active_s"].as_f64().unwrap() > 0.0, "{load}: the ESC acts in the fishhook");
         }
     }
 }

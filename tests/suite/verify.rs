@@ -104,7 +104,7 @@ fn verify_writes_a_section_per_load_case_with_paired_verdicts_and_heads_with_the
     // The headline, first on the terminal and at the top of the report: the fishhook at full
     // payload, the heavier case.
     let first = stdout.lines().next().unwrap();
-    assert!(first.starts_with("Rollover, NHTSA fishhook at full payload (2365 kg): default "), "{first}");
+    assert!(first.starts_with("Rollover, NHTSA fishhook at full payload (2365 kg, ESC on): default "), "{first}");
     assert!(md.lines().take(6).any(|l| l.starts_with("**Rollover, NHTSA fishhook at full payload")), "{md}");
     // One section per load case, each with both manoeuvres, the figures apart.
     for (case, slug) in [("kerb + driver", "kerb-driver"), ("full payload", "full-payload")] {
@@ -156,6 +156,28 @@ fn verify_writes_a_section_per_load_case_with_paired_verdicts_and_heads_with_the
             assert!(row["verdict_text"].as_str().unwrap().starts_with("speed search, one run at "), "{row}");
         }
     }
+    // The rollover headline ranks only the speeds both designs ran and neither spun out: recomputed
+    // here from the per-speed rows of summary.json (sideslip against the 20 deg bound).
+    let fish = &cases[1]["manoeuvres"]["manoeuvres/fishhook.toml"]["speed_search"]["speeds"];
+    let clean: Vec<String> = fish
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| {
+            ["default", "optimised"]
+                .iter()
+                .all(|d| r[d].is_object() && r[d]["max_abs_sideslip_deg"].as_f64().unwrap() <= 20.0)
+        })
+        .map(|r| r["speed"].as_str().unwrap().to_string())
+        .collect();
+    let ranked: Vec<String> = s["rollover"]["ranked"]["speeds"]
+        .as_array()
+        .map(|a| a.iter().map(|x| x.as_str().unwrap().to_string()).collect())
+        .unwrap_or_default();
+    assert_eq!(ranked, clean);
+    let spun =
+        fish.as_array().unwrap().iter().any(|r| ["default", "optimised"].iter().any(|d| r[d]["spun_out"] == true));
+    assert_eq!(first.contains("SPINS OUT"), spun, "{first}");
     // The ride section's DLC rows, beside the tyre-load range.
     assert!(md.contains("| dynamic load coefficient FL |") && md.contains("| tyre-load range FL (N) |"));
 }
@@ -180,8 +202,8 @@ fn a_load_case_the_vehicle_lacks_fails_on_one_line_and_writes_nothing() {
     common::fails_with(
         &o,
         &[
-            "--load-case: ",
-            "no load case \"roof rack\" in vehicles/van.toml (it has: \"kerb + driver\", \"half payload\", \"full payload\")",
+            "vehicles/van.toml: load_case: ",
+            "no load case \"roof rack\"; the file has \"kerb + driver\", \"half payload\", \"full payload\"",
         ],
     );
     assert!(!out.exists(), "nothing written");

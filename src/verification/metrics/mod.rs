@@ -131,20 +131,20 @@ impl EscIntervention {
     /// The intervention over the samples of `t`, each sample standing for one telemetry step;
     /// `None` when no sample carries an ESC read-out.
     pub fn of(t: &Telemetry) -> Option<EscIntervention> {
-        let mut e: Option<EscIntervention> = None;
-        for st in &t.states {
-            let Some(r) = st.esc else { continue };
-            let i = e.get_or_insert_with(EscIntervention::default);
-            i.peak_brake_torque_n_m = r.torque_n_m.iter().fold(i.peak_brake_torque_n_m, |m, v| m.max(*v));
-            if r.active() {
-                i.active_s += t.dt_s;
-                i.first_active_s.get_or_insert(st.t_s);
-            }
-            if r.rom {
-                i.rom_s += t.dt_s;
-            }
+        let readouts: Vec<(f64, crate::verification::sim::esc::EscReadout)> =
+            t.states.iter().filter_map(|st| st.esc.map(|r| (st.t_s, r))).collect();
+        if readouts.is_empty() {
+            return None;
         }
-        e
+        let count = |f: fn(&crate::verification::sim::esc::EscReadout) -> bool| {
+            readouts.iter().filter(|(_, r)| f(r)).count() as f64 * t.dt_s
+        };
+        Some(EscIntervention {
+            peak_brake_torque_n_m: readouts.iter().flat_map(|(_, r)| r.torque_n_m).fold(0.0, f64::max),
+            active_s: count(|r| r.active()),
+            rom_s: count(|r| r.rom),
+            first_active_s: readouts.iter().find(|(_, r)| r.active()).map(|(t_s, _)| *t_s),
+        })
     }
 
     /// `peak 2560 N m, active 3.90 s, ROM 2.10 s` (ROM: roll-over mitigation), or `idle`.
