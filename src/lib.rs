@@ -52,6 +52,8 @@
 //!   sinks ([`verification::procedure::RunSink`]) that write or record it; procedures never write
 //!   or print.
 //! - SI units inside; conversions only at the edges (files, plots, reports).
+//! - A validator names the key, never the file ([`foundation::error::Error::Invalid`]); the
+//!   function that read the file adds it once ([`foundation::error::InFile::in_file`]).
 //! - The library names a command-line value by its key, never by its flag
 //!   ([`foundation::error::Error::argument`]); the binary maps keys to flags in one place.
 //!

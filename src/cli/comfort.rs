@@ -2,6 +2,7 @@
 
 use ridelab::Result;
 use ridelab::foundation::error::Error;
+use ridelab::foundation::error::InFile;
 use ridelab::foundation::io::Table;
 use ridelab::foundation::signal::iso2631::{Weighting, assess};
 use std::path::PathBuf;
@@ -22,7 +23,7 @@ pub struct Args {
 pub fn run(a: Args) -> Result<()> {
     let weighting: Weighting = a.weighting.parse().map_err(|e| Error::input("--weighting", "weighting", e))?;
     let table = Table::read(&a.accel, &["t_s", "a_m_s2"])?;
-    let dt = table.uniform_step(&a.accel, "t_s")?;
+    let dt = table.uniform_step("t_s").in_file(&a.accel)?;
     let accel = table.column("a_m_s2");
     if accel.len() < 16 {
         return Err(Error::input(&a.accel, "rows", format!("{} samples are too few (need 16 or more)", accel.len())));

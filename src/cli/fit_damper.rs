@@ -2,6 +2,7 @@
 
 use ridelab::Result;
 use ridelab::foundation::characteristic::fit_exponential_damper;
+use ridelab::foundation::error::InFile;
 use ridelab::foundation::io::Table;
 use std::path::PathBuf;
 
@@ -26,7 +27,7 @@ struct FitFile<'a> {
 
 pub fn run(a: Args) -> Result<()> {
     let table = Table::read(&a.data, &["v_m_s", "f_n"])?;
-    let fit = fit_exponential_damper(&a.data, table.column("v_m_s"), table.column("f_n"))?;
+    let fit = fit_exponential_damper(table.column("v_m_s"), table.column("f_n")).in_file(&a.data)?;
     let doc = FitFile { damper: fit.spec(), fit: &fit };
     let body = toml::to_string(&doc).map_err(|e| ridelab::Error::input(&a.out, "document", e))?;
     let text = format!(

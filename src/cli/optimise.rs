@@ -1,14 +1,14 @@
 //! `ridelab optimise`, `ridelab grid` and `ridelab study`.
 
 use ridelab::Result;
-use ridelab::foundation::error::{COMMAND_LINE, Error};
+use ridelab::foundation::error::{Error, InFile};
 use ridelab::foundation::progress::Progress;
 use ridelab::foundation::road::{RoadClass, Spectrum};
 use ridelab::foundation::vehicle::AxlePosition;
 use ridelab::report::optimise::{grid_json, grid_lines, optimise_lines, optimum_json};
 use ridelab::seed::lumped::Integrator;
 use ridelab::seed::objective::{Model, Problem};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Options shared by `optimise`, `grid` and `study` (defaults: see `Problem::default_for`).
 #[derive(Debug, Clone, clap::Args)]
@@ -125,7 +125,7 @@ impl ProblemArgs {
             p.constraints.max_damper_force_1ms_n = Some(hi);
         }
         // An error names the key; the command line turns it into the flag (`super::name_flag`).
-        p.validate(Path::new(COMMAND_LINE))?;
+        p.validate().on_command_line()?;
         Ok(p)
     }
 }

@@ -1,7 +1,7 @@
 //! `ridelab road`: synthesise a road profile.
 
 use ridelab::Result;
-use ridelab::foundation::error::Error;
+use ridelab::foundation::error::{Error, InFile};
 use ridelab::foundation::road::{Profile, RoadClass, RoadSpec, Spectrum, Track};
 use std::path::PathBuf;
 
@@ -71,7 +71,7 @@ pub fn run(a: Args) -> Result<()> {
             ),
         ));
     }
-    spec.validate(std::path::Path::new(ridelab::foundation::error::COMMAND_LINE), "road")?;
+    spec.validate("road").on_command_line()?;
     let profile = Profile::synthesize(&spec);
     ridelab::foundation::io::write_text(&a.out, &profile.to_csv())?;
     let gd = profile.estimate_gd_n0_m3();

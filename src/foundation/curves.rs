@@ -3,7 +3,7 @@
 //! (eq 15) and the resulting curves in the vehicle-file format.
 
 use crate::foundation::characteristic::{DamperSpec, Scales, SpringSpec};
-use crate::foundation::error::{Error, Result, check_range};
+use crate::foundation::error::{Error, InFile, Result, check_range};
 use crate::foundation::vehicle::{AxlePosition, AxleSpec, Vehicle};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -130,16 +130,23 @@ impl CurvesFile {
     /// Reads and checks a curves file.
     pub fn load(path: &Path) -> Result<CurvesFile> {
         let f: CurvesFile = crate::foundation::io::read_toml(path)?;
+        f.check().in_file(path)?;
+        Ok(f)
+    }
+
+    /// Each axle's scales in range, and at least one axle.
+    fn check(&self) -> Result<()> {
+        let f = self;
         for (name, axle) in [("front", &f.front), ("rear", &f.rear)] {
             if let Some(a) = axle {
-                check_range(path, &format!("{name}.spring_scale"), a.spring_scale, 1e-3, 100.0)?;
-                check_range(path, &format!("{name}.damper_scale"), a.damper_scale, 1e-3, 100.0)?;
+                check_range(&format!("{name}.spring_scale"), a.spring_scale, 1e-3, 100.0)?;
+                check_range(&format!("{name}.damper_scale"), a.damper_scale, 1e-3, 100.0)?;
             }
         }
         if f.front.is_none() && f.rear.is_none() {
-            return Err(Error::input(path, "front", "the file holds neither [front] nor [rear] curves"));
+            return Err(Error::invalid("front", "the file holds neither [front] nor [rear] curves"));
         }
-        Ok(f)
+        Ok(())
     }
 
     /// Writes the file.
@@ -162,17 +169,17 @@ impl CurvesFile {
         }
     }
 
-    /// Checks that this file (read from `path`) belongs to `vehicle`: each axle's `model` is
+    /// Checks that this file belongs to `vehicle`: each axle's `model` is
     /// `quarter` or `half` (the lumped model that chose its scales), and its curves are
     /// `vehicle`'s base curves scaled by its scales (to 1e-9 relative), so a file written for
     /// another vehicle, a swapped axle or an edited curve is refused; the file's `vehicle`, when it
-    /// names a file that exists, is the same file. The scales are what is applied.
-    pub fn check_against(&self, path: &Path, vehicle: &Vehicle) -> Result<()> {
+    /// names a file that exists, is the same file. The scales are what is applied. The caller that read the file names it
+    /// ([`crate::foundation::error::InFile::in_file`]).
+    pub fn check_against(&self, vehicle: &Vehicle) -> Result<()> {
         if let (Ok(a), Ok(b)) = (Path::new(&self.vehicle).canonicalize(), vehicle.path.canonicalize())
             && a != b
         {
-            return Err(Error::input(
-                path,
+            return Err(Error::invalid(
                 "vehicle",
                 format!("written for {}, not for {}", self.vehicle, vehicle.path.display()),
             ));
@@ -182,8 +189,7 @@ impl CurvesFile {
         {
             let Some(a) = axle else { continue };
             if a.model != "quarter" && a.model != "half" {
-                return Err(Error::input(
-                    path,
+                return Err(Error::invalid(
                     format!("{name}.model"),
                     format!(
                         "must be \"quarter\" or \"half\" (the lumped model that chose the scales), got {:?}",
@@ -197,8 +203,7 @@ impl CurvesFile {
                 ("damper", to_json(&a.damper), to_json(&scaled.damper), a.damper_scale),
             ] {
                 if !nearly_equal(&got, &want) {
-                    return Err(Error::input(
-                        path,
+                    return Err(Error::invalid(
                         format!("{name}.{part}"),
                         format!(
                             "is not the {name} {part} of {} scaled by {scale} (an edited curve, a swapped axle or another vehicle's file)",

@@ -204,21 +204,21 @@ impl Table {
         &self.columns[i]
     }
 
-    /// Checks that column `name` is uniformly spaced and increasing; returns the spacing.
-    pub fn uniform_step(&self, path: &Path, name: &str) -> Result<f64> {
+    /// Checks that column `name` is uniformly spaced and increasing; returns the spacing
+    /// (an [`Error::Invalid`] naming the column otherwise).
+    pub fn uniform_step(&self, name: &str) -> Result<f64> {
         let x = self.column(name);
         if x.len() < 2 {
-            return Err(Error::input(path, name, "need at least two rows"));
+            return Err(Error::invalid(name, "need at least two rows"));
         }
         let step = (x[x.len() - 1] - x[0]) / (x.len() - 1) as f64;
         if step <= 0.0 {
-            return Err(Error::input(path, name, "must increase down the file"));
+            return Err(Error::invalid(name, "must increase down the file"));
         }
         for (i, w) in x.windows(2).enumerate() {
             let d = w[1] - w[0];
             if (d - step).abs() > 1e-6 * step.max(1e-12) + 1e-9 * w[1].abs() {
-                return Err(Error::input(
-                    path,
+                return Err(Error::invalid(
                     format!("{name} (row {})", i + 2),
                     format!("sampling is not uniform: step {d} differs from mean step {step}"),
                 ));

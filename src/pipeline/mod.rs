@@ -9,7 +9,7 @@ pub mod study;
 pub mod verify;
 
 use crate::foundation::curves::CurvesFile;
-use crate::foundation::error::Result;
+use crate::foundation::error::{InFile, Result};
 use crate::foundation::vehicle::Vehicle;
 use std::path::Path;
 
@@ -25,7 +25,7 @@ pub fn loaded_vehicle(vehicle: &Path, load_case: Option<&str>, curves: Option<&P
     Ok(match curves {
         Some(c) => {
             let curves = CurvesFile::load(c)?;
-            curves.check_against(c, &v)?;
+            curves.check_against(&v).in_file(c)?;
             curves.apply(&v)
         }
         None => v,

@@ -1,7 +1,7 @@
 //! `ridelab verify`: default against optimised curves through the verification manoeuvres.
 
 use crate::foundation::curves::CurvesFile;
-use crate::foundation::error::Result;
+use crate::foundation::error::{InFile, Result};
 use crate::verification::procedure::compare::{Comparison, compare, default_manoeuvres};
 use std::path::{Path, PathBuf};
 
@@ -18,7 +18,7 @@ pub fn verify(
 ) -> Result<Vec<Comparison>> {
     let vehicle = super::without_esc(&super::loaded_vehicle(vehicle_path, load_case, None)?);
     let curves = CurvesFile::load(curves_path)?;
-    curves.check_against(curves_path, &vehicle)?;
+    curves.check_against(&vehicle).in_file(curves_path)?;
     let manoeuvres = if manoeuvres.is_empty() { default_manoeuvres() } else { manoeuvres.to_vec() };
     let comparisons = compare(&vehicle, &curves, &manoeuvres, realisations)?;
     let staged = crate::foundation::io::StagedDir::new(out)?;

@@ -239,7 +239,7 @@ pub fn write_report_with_load_case(
     );
     for c in comparisons {
         let stem = c.manoeuvre.stem();
-        let _ = write!(md, "\n## {} (`{}`)\n\n", c.name(), c.manoeuvre.file.display());
+        let _ = write!(md, "\n## {} (`{}`)\n\n", c.name(), c.manoeuvre.label());
         if let Some(sc) = &c.search {
             md.push_str(&search_section(sc));
             let (bd, bo) = (c.default.metrics.max_abs_sideslip_deg, c.optimised.metrics.max_abs_sideslip_deg);
@@ -361,7 +361,7 @@ pub fn comparisons_json(comparisons: &[Comparison]) -> serde_json::Value {
                 "speeds": search_rows(sc),
             });
         }
-        v.insert(c.manoeuvre.file.display().to_string(), entry);
+        v.insert(c.manoeuvre.label(), entry);
     }
     serde_json::Value::Object(v)
 }

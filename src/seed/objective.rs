@@ -133,7 +133,7 @@ pub struct Objective {
 impl Objective {
     /// Builds the objective: synthesises the road and evaluates the base design.
     pub fn new(vehicle: &Vehicle, problem: Problem) -> Result<Objective> {
-        problem.validate(std::path::Path::new("problem"))?;
+        problem.validate()?;
         let profile = Profile::synthesize(&problem.road);
         Self::with_profile(vehicle, problem, &profile)
     }

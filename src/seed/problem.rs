@@ -103,20 +103,20 @@ impl Problem {
         }
     }
 
-    /// Checks the problem; `origin` names where it came from (a file or `command line`).
-    pub fn validate(&self, origin: &std::path::Path) -> Result<()> {
+    /// Checks the problem; an error names the key ([`Error::Invalid`]): the study file's loader
+    /// or the command line says where the value came from.
+    pub fn validate(&self) -> Result<()> {
         use crate::foundation::error::check_range;
-        check_range(origin, "duration_s", self.duration_s, 1.0, MAX_DURATION_S)?;
-        check_range(origin, "speed_m_s", self.speed_m_s, 0.1, 100.0)?;
-        check_range(origin, "dt_s", self.dt_s, 1e-5, 2e-3)?;
-        self.road.validate(origin, "road")?;
-        check_range(origin, "transient_s", self.transient_s, 0.0, self.duration_s * 0.9)?;
+        check_range("duration_s", self.duration_s, 1.0, MAX_DURATION_S)?;
+        check_range("speed_m_s", self.speed_m_s, 0.1, 100.0)?;
+        check_range("dt_s", self.dt_s, 1e-5, 2e-3)?;
+        self.road.validate("road")?;
+        check_range("transient_s", self.transient_s, 0.0, self.duration_s * 0.9)?;
         for (i, w) in self.weights.iter().enumerate() {
-            check_range(origin, &format!("weights[{i}]"), *w, 0.0, 1e9)?;
+            check_range(&format!("weights[{i}]"), *w, 0.0, 1e9)?;
         }
         if self.rule().terms().all(|(_, w)| w == 0.0) {
-            return Err(Error::input(
-                origin,
+            return Err(Error::invalid(
                 "weights",
                 format!(
                     "are 0 on every index the {} car counts ({}): every design would have the objective 0",
@@ -126,16 +126,15 @@ impl Problem {
             ));
         }
         for (key, (lo, hi)) in [("spring_bounds", self.spring_bounds), ("damper_bounds", self.damper_bounds)] {
-            check_range(origin, key, lo, 1e-3, 100.0)?;
-            check_range(origin, key, hi, 1e-3, 100.0)?;
+            check_range(key, lo, 1e-3, 100.0)?;
+            check_range(key, hi, 1e-3, 100.0)?;
             if lo >= 1.0 || hi <= 1.0 {
-                return Err(Error::input(origin, key, format!("[{lo}, {hi}] must contain the base design 1.0")));
+                return Err(Error::invalid(key, format!("[{lo}, {hi}] must contain the base design 1.0")));
             }
         }
         let road_needed = self.speed_m_s * self.duration_s;
         if road_needed > self.road.length_m {
-            return Err(Error::input(
-                origin,
+            return Err(Error::invalid(
                 "road.length_m",
                 format!(
                     "{} m is shorter than the {road_needed} m driven in {} s at {} m/s",

@@ -9,7 +9,7 @@
 //! (common random numbers), so differences between designs are not road noise.
 
 use super::objective::{CaseInput, Combination, Constraints, Model, Objective, Problem, RoadHolding};
-use crate::foundation::error::{Error, Result, check_positive, check_range};
+use crate::foundation::error::{Error, InFile, Result, check_positive, check_range};
 use crate::foundation::road::{Profile, RoadSpec, Spectrum};
 use crate::foundation::vehicle::{AxlePosition, Vehicle};
 use crate::seed::lumped::Integrator;
@@ -255,54 +255,55 @@ impl Study {
         Study::from_spec(path, spec, &vehicle_path)
     }
 
-    /// Validates a spec; `path` names it in errors.
+    /// Validates a spec read from `path` (named in errors) and loads its vehicle `vehicle_path`.
     pub fn from_spec(path: &Path, spec: StudySpec, vehicle_path: &Path) -> Result<Study> {
-        let f = path;
+        Study::checked(path, spec, vehicle_path).in_file(path)
+    }
+
+    /// [`Study::from_spec`] with the study file's own errors not naming it yet (the vehicle
+    /// file's name theirs).
+    fn checked(path: &Path, spec: StudySpec, vehicle_path: &Path) -> Result<Study> {
         if spec.road.is_empty() {
-            return Err(Error::input(f, "road", "is empty: give at least one [[road]]"));
+            return Err(Error::invalid("road", "is empty: give at least one [[road]]"));
         }
         if spec.speed.is_empty() {
-            return Err(Error::input(f, "speed", "is empty: give at least one [[speed]]"));
+            return Err(Error::invalid("speed", "is empty: give at least one [[speed]]"));
         }
         if spec.load.as_ref().is_some_and(|l| l.is_empty()) {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 "load",
                 "is empty: give at least one [[load]], or leave it out for the vehicle as its file gives it",
             ));
         }
         if !(1..=MAX_REALISATIONS).contains(&spec.realisations) {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 "realisations",
                 format!("give 1 to {MAX_REALISATIONS} road realisations per case, got {}", spec.realisations),
             ));
         }
         for (i, r) in spec.road.iter().enumerate() {
-            check_range(f, &format!("road[{i}].weight"), r.weight, 0.0, 1e6)?;
-            check_range(f, &format!("road[{i}].dx_m"), r.dx_m, 1e-3, 1.0)?;
+            check_range(&format!("road[{i}].weight"), r.weight, 0.0, 1e6)?;
+            check_range(&format!("road[{i}].dx_m"), r.dx_m, 1e-3, 1.0)?;
             if let Some(l) = r.length_m {
-                check_positive(f, &format!("road[{i}].length_m"), l)?;
+                check_positive(&format!("road[{i}].length_m"), l)?;
             }
         }
         for (i, s) in spec.speed.iter().enumerate() {
-            check_range(f, &format!("speed[{i}].kmh"), s.kmh, 1.0, 300.0)?;
-            check_range(f, &format!("speed[{i}].weight"), s.weight, 0.0, 1e6)?;
+            check_range(&format!("speed[{i}].kmh"), s.kmh, 1.0, 300.0)?;
+            check_range(&format!("speed[{i}].weight"), s.weight, 0.0, 1e6)?;
         }
         for (i, l) in spec.load.iter().flatten().enumerate() {
-            check_range(f, &format!("load[{i}].weight"), l.weight, 0.0, 1e6)?;
+            check_range(&format!("load[{i}].weight"), l.weight, 0.0, 1e6)?;
         }
-        check_range(f, "duration_s", spec.duration_s, 1.0, super::objective::MAX_DURATION_S)?;
+        check_range("duration_s", spec.duration_s, 1.0, super::objective::MAX_DURATION_S)?;
         if !(spec.transient_s.is_finite() && spec.transient_s >= 0.0) {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 "transient_s",
                 format!("must be a finite number >= 0, got {}", spec.transient_s),
             ));
         }
         if spec.duration_s - spec.transient_s < 1.0 {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 "duration_s",
                 format!(
                     "{} s leaves {} s after the {} s transient: the record must be at least 1 s longer than the transient",
@@ -313,8 +314,7 @@ impl Study {
             ));
         }
         super::optimise::check_grid_n(spec.grid_n).map_err(|_| {
-            Error::input(
-                f,
+            Error::invalid(
                 "grid_n",
                 format!("give 2 to {} points per axis, got {}", super::optimise::MAX_GRID_N, spec.grid_n),
             )
@@ -322,8 +322,7 @@ impl Study {
         if let Some(u) = &spec.uncertainty
             && u.held_out_realisations > MAX_REALISATIONS
         {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 "uncertainty.held_out_realisations",
                 format!("give 0 to {MAX_REALISATIONS}, got {}", u.held_out_realisations),
             ));
@@ -331,26 +330,23 @@ impl Study {
         if let Some(p) = &spec.pareto
             && !(3..=41).contains(&p.points)
         {
-            return Err(Error::input(f, "pareto.points", format!("give 3 to 41 points, got {}", p.points)));
+            return Err(Error::invalid("pareto.points", format!("give 3 to 41 points, got {}", p.points)));
         }
         if let Some(t) = &spec.full_vehicle {
             if !(3..=15).contains(&t.n) || t.n % 2 == 0 {
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     "full_vehicle.n",
                     format!("give an odd number of points from 3 to 15 (the optimum is the centre), got {}", t.n),
                 ));
             }
             if !(t.half_span.is_finite() && t.half_span > 0.0 && t.half_span < 1.0) {
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     "full_vehicle.half_span",
                     format!("must lie in (0, 1), got {}", t.half_span),
                 ));
             }
             if !(1..=spec.realisations).contains(&t.realisations) {
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     "full_vehicle.realisations",
                     format!("give 1 to the study's {} realisations, got {}", spec.realisations, t.realisations),
                 ));
@@ -364,7 +360,7 @@ impl Study {
                 for (i, l) in levels.iter().enumerate() {
                     let v = vehicle.with_load_case(&l.case).map_err(|e| match e {
                         Error::Input { reason, .. } if !vehicle.load_case_names().contains(&l.case) => {
-                            Error::input(f, format!("load[{i}].case"), reason)
+                            Error::invalid(format!("load[{i}].case"), reason)
                         }
                         other => other,
                     })?;
@@ -392,15 +388,14 @@ impl Study {
             }
         }
         if cases.len() > MAX_CASES {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 "road",
                 format!("{} cases (roads x speeds x loads) exceed {MAX_CASES}", cases.len()),
             ));
         }
         let total: f64 = cases.iter().map(|c| c.weight).sum();
         if total <= 0.0 {
-            return Err(Error::input(f, "weight", "every case has the weight 0: give some level a weight > 0"));
+            return Err(Error::invalid("weight", "every case has the weight 0: give some level a weight > 0"));
         }
         for c in &mut cases {
             c.weight /= total;
@@ -411,15 +406,14 @@ impl Study {
             if let Some(l) = r.length_m
                 && l < need
             {
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     format!("road[{ri}].length_m"),
                     format!("{l} m is shorter than the {need} m driven in the longest run"),
                 ));
             }
         }
         for model in [Model::Quarter, Model::Half] {
-            study.problem(model).validate(f)?;
+            study.problem(model).validate()?;
         }
         Ok(study)
     }

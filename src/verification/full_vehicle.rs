@@ -6,7 +6,7 @@
 //! designs and load cases of the same file share the structure and tyre
 //! ([`FullVehicle::with_vehicle`]).
 
-use crate::foundation::error::{Error, Result};
+use crate::foundation::error::{Error, InFile, Result};
 use crate::foundation::vehicle::Vehicle;
 use crate::verification::structure::Structure;
 use crate::verification::tyre::TyreModel;
@@ -43,9 +43,9 @@ impl FullVehicle {
     pub fn load(vehicle: &Vehicle) -> Result<FullVehicle> {
         let full = vehicle.full()?;
         let structure = Structure::load_checked(vehicle)?;
-        let (spec, key) = full.tyre_spec(&vehicle.path)?;
+        let (spec, key) = full.tyre_spec().in_file(&vehicle.path)?;
         let file = vehicle.resolve(&spec.file);
-        let tyre = crate::verification::tyre::model::load(&spec.model, &file, &vehicle.path, key)?;
+        let tyre = crate::verification::tyre::model::load(&spec.model, &file, key).in_file(&vehicle.path)?;
         let (r0, rolling) = (tyre.unloaded_radius_m(), vehicle.spec.tyre.rolling_radius_m);
         if (r0 - rolling).abs() > RADIUS_TOLERANCE * rolling {
             return Err(Error::input(

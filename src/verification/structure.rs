@@ -10,7 +10,7 @@
 //! rear_axle_heave), `rear_axle_roll` (revolute about x, rear_axle_heave -> rear_axle) and
 //! `*_wheel_spin` (continuous about y).
 
-use crate::foundation::error::{Error, Result};
+use crate::foundation::error::{Error, InFile, Result};
 use crate::foundation::vehicle::mass::Combination;
 use crate::foundation::vehicle::{AppliedLoadCase, Vehicle};
 use std::path::{Path, PathBuf};
@@ -81,26 +81,25 @@ pub struct Structure {
 /// Checks the URDF's tree before its parts are read: link and joint names unique, every joint
 /// joining links that exist, and every link but the root `chassis` the child of exactly one
 /// joint (a link joined to nothing would be silently left out of the model).
-fn check_tree(path: &Path, robot: &urdf_rs::Robot) -> Result<()> {
+fn check_tree(robot: &urdf_rs::Robot) -> Result<()> {
     for (i, l) in robot.links.iter().enumerate() {
         if robot.links[..i].iter().any(|o| o.name == l.name) {
-            return Err(Error::input(path, format!("link {}", l.name), "defined twice"));
+            return Err(Error::invalid(format!("link {}", l.name), "defined twice"));
         }
     }
     for (i, j) in robot.joints.iter().enumerate() {
         if robot.joints[..i].iter().any(|o| o.name == j.name) {
-            return Err(Error::input(path, format!("joint {}", j.name), "defined twice"));
+            return Err(Error::invalid(format!("joint {}", j.name), "defined twice"));
         }
         let mut numbers: Vec<f64> =
             j.origin.xyz.0.iter().chain(j.origin.rpy.0.iter()).chain(j.axis.xyz.0.iter()).copied().collect();
         numbers.extend([j.limit.lower, j.limit.upper, j.limit.effort, j.limit.velocity]);
         if let Some(x) = numbers.iter().find(|x| !x.is_finite()) {
-            return Err(Error::input(path, format!("joint {}", j.name), format!("holds the non-finite number {x}")));
+            return Err(Error::invalid(format!("joint {}", j.name), format!("holds the non-finite number {x}")));
         }
         for end in [&j.parent.link, &j.child.link] {
             if !robot.links.iter().any(|l| &l.name == end) {
-                return Err(Error::input(
-                    path,
+                return Err(Error::invalid(
                     format!("joint {}", j.name),
                     format!("joins link {end}, which is not defined"),
                 ));
@@ -108,19 +107,15 @@ fn check_tree(path: &Path, robot: &urdf_rs::Robot) -> Result<()> {
         }
     }
     for l in &robot.links {
-        check_link_numbers(path, l)?;
+        check_link_numbers(l)?;
         let parents = robot.joints.iter().filter(|j| j.child.link == l.name).count();
         match (l.name == "chassis", parents) {
             (true, 0) | (false, 1) => {}
-            (true, _) => return Err(Error::input(path, "link chassis", "is the root: no joint may have it as child")),
+            (true, _) => return Err(Error::invalid("link chassis", "is the root: no joint may have it as child")),
             (false, 0) => {
-                return Err(Error::input(
-                    path,
-                    format!("link {}", l.name),
-                    "joined to nothing (no joint has it as child)",
-                ));
+                return Err(Error::invalid(format!("link {}", l.name), "joined to nothing (no joint has it as child)"));
             }
-            (false, n) => return Err(Error::input(path, format!("link {}", l.name), format!("child of {n} joints"))),
+            (false, n) => return Err(Error::invalid(format!("link {}", l.name), format!("child of {n} joints"))),
         }
     }
     Ok(())
@@ -128,7 +123,7 @@ fn check_tree(path: &Path, robot: &urdf_rs::Robot) -> Result<()> {
 
 /// Every number of a link finite (mass, inertia, origins, visual sizes) and its visual box and
 /// cylinder sizes positive.
-fn check_link_numbers(path: &Path, l: &urdf_rs::Link) -> Result<()> {
+fn check_link_numbers(l: &urdf_rs::Link) -> Result<()> {
     let mut numbers: Vec<f64> = vec![l.inertial.mass.value];
     numbers.extend(l.inertial.origin.xyz.0.iter().chain(l.inertial.origin.rpy.0.iter()));
     let i = &l.inertial.inertia;
@@ -137,13 +132,12 @@ fn check_link_numbers(path: &Path, l: &urdf_rs::Link) -> Result<()> {
         numbers.extend(v.origin.xyz.0.iter().chain(v.origin.rpy.0.iter()));
         match &v.geometry {
             urdf_rs::Geometry::Box { size } if size.0.iter().any(|x| x.is_nan() || *x <= 0.0) => {
-                return Err(Error::input(path, format!("link {}: visual box", l.name), "sizes must be > 0"));
+                return Err(Error::invalid(format!("link {}: visual box", l.name), "sizes must be > 0"));
             }
             urdf_rs::Geometry::Cylinder { radius, length }
                 if radius.is_nan() || length.is_nan() || *radius <= 0.0 || *length <= 0.0 =>
             {
-                return Err(Error::input(
-                    path,
+                return Err(Error::invalid(
                     format!("link {}: visual cylinder", l.name),
                     "radius and length must be > 0",
                 ));
@@ -154,17 +148,16 @@ fn check_link_numbers(path: &Path, l: &urdf_rs::Link) -> Result<()> {
         }
     }
     if let Some(x) = numbers.iter().find(|x| !x.is_finite()) {
-        return Err(Error::input(path, format!("link {}", l.name), format!("holds the non-finite number {x}")));
+        return Err(Error::invalid(format!("link {}", l.name), format!("holds the non-finite number {x}")));
     }
     Ok(())
 }
 
-fn link<'a>(path: &Path, robot: &'a urdf_rs::Robot, name: &str) -> Result<&'a urdf_rs::Link> {
-    robot.links.iter().find(|l| l.name == name).ok_or_else(|| Error::input(path, format!("link {name}"), "missing"))
+fn link<'a>(robot: &'a urdf_rs::Robot, name: &str) -> Result<&'a urdf_rs::Link> {
+    robot.links.iter().find(|l| l.name == name).ok_or_else(|| Error::invalid(format!("link {name}"), "missing"))
 }
 
 fn joint<'a>(
-    path: &Path,
     robot: &'a urdf_rs::Robot,
     name: &str,
     kind: urdf_rs::JointType,
@@ -175,20 +168,18 @@ fn joint<'a>(
         .joints
         .iter()
         .find(|j| j.name == name)
-        .ok_or_else(|| Error::input(path, format!("joint {name}"), "missing"))?;
+        .ok_or_else(|| Error::invalid(format!("joint {name}"), "missing"))?;
     if j.joint_type != kind {
-        return Err(Error::input(path, format!("joint {name}"), format!("must be {kind:?}, is {:?}", j.joint_type)));
+        return Err(Error::invalid(format!("joint {name}"), format!("must be {kind:?}, is {:?}", j.joint_type)));
     }
     if j.parent.link != parent || j.child.link != child {
-        return Err(Error::input(
-            path,
+        return Err(Error::invalid(
             format!("joint {name}"),
             format!("must join {parent} -> {child}, joins {} -> {}", j.parent.link, j.child.link),
         ));
     }
     if j.origin.rpy.0.iter().any(|r| r.abs() > 1e-12) {
-        return Err(Error::input(
-            path,
+        return Err(Error::invalid(
             format!("joint {name}"),
             "origin rpy must be zero (frames parallel to the chassis)",
         ));
@@ -196,36 +187,35 @@ fn joint<'a>(
     Ok(j)
 }
 
-fn mass_data(path: &Path, l: &urdf_rs::Link) -> Result<MassData> {
+fn mass_data(l: &urdf_rs::Link) -> Result<MassData> {
     let i = &l.inertial.inertia;
     let key = format!("link {}: inertial", l.name);
     for (n, v) in [("mass", l.inertial.mass.value), ("ixx", i.ixx), ("iyy", i.iyy), ("izz", i.izz)] {
         if !v.is_finite() || v <= 0.0 {
-            return Err(Error::input(path, &key, format!("{n} must be a finite number > 0, got {v}")));
+            return Err(Error::invalid(&key, format!("{n} must be a finite number > 0, got {v}")));
         }
     }
     if [i.ixy, i.ixz, i.iyz].iter().any(|v| v.abs() > 1e-9) {
-        return Err(Error::input(path, &key, "products of inertia must be zero (principal axes along the link frame)"));
+        return Err(Error::invalid(&key, "products of inertia must be zero (principal axes along the link frame)"));
     }
     if l.inertial.origin.xyz.0.iter().any(|v| v.abs() > 1e-9) {
-        return Err(Error::input(path, &key, "the centre of mass must sit at the link origin"));
+        return Err(Error::invalid(&key, "the centre of mass must sit at the link origin"));
     }
     Ok(MassData { mass_kg: l.inertial.mass.value, inertia_kg_m2: [i.ixx, i.iyy, i.izz] })
 }
 
-fn unit(path: &Path, name: &str, v: [f64; 3]) -> Result<[f64; 3]> {
+fn unit(name: &str, v: [f64; 3]) -> Result<[f64; 3]> {
     let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     if !(n.is_finite() && n > 1e-9) {
-        return Err(Error::input(path, format!("joint {name}: axis"), "must be a non-zero vector"));
+        return Err(Error::invalid(format!("joint {name}: axis"), "must be a non-zero vector"));
     }
     Ok([v[0] / n, v[1] / n, v[2] / n])
 }
 
-fn limits(path: &Path, name: &str, j: &urdf_rs::Joint) -> Result<[f64; 2]> {
+fn limits(name: &str, j: &urdf_rs::Joint) -> Result<[f64; 2]> {
     let (lo, hi) = (j.limit.lower, j.limit.upper);
     if !(lo.is_finite() && hi.is_finite() && lo < 0.0 && hi > 0.0) {
-        return Err(Error::input(
-            path,
+        return Err(Error::invalid(
             format!("joint {name}: limit"),
             format!("needs finite lower < 0 < upper, got [{lo}, {hi}]"),
         ));
@@ -239,14 +229,16 @@ impl Structure {
         let text = crate::foundation::io::read_text(path)?;
         let robot = urdf_rs::read_from_string(&text)
             .map_err(|e| Error::input(path, "document", format!("not valid URDF: {e}")))?;
-        Structure::from_robot(path, &robot)
+        Structure::from_robot(path, &robot).in_file(path)
     }
 
+    /// The structure of `robot`, read from `path` (kept in [`Structure::path`]); errors name the
+    /// URDF item ([`Error::Invalid`]: [`Structure::load`] names the file).
     fn from_robot(path: &Path, robot: &urdf_rs::Robot) -> Result<Structure> {
         use urdf_rs::JointType::{Continuous, Prismatic, Revolute};
-        check_tree(path, robot)?;
-        let chassis_link = link(path, robot, "chassis")?;
-        let chassis = mass_data(path, chassis_link)?;
+        check_tree(robot)?;
+        let chassis_link = link(robot, "chassis")?;
+        let chassis = mass_data(chassis_link)?;
         let chassis_box_m = chassis_link
             .visual
             .iter()
@@ -258,35 +250,34 @@ impl Structure {
         let mut wheel_radius = 0.3;
         let mut wheel = |side: &str, axle: &str, parent: &str| -> Result<(MassData, [f64; 3])> {
             let name = format!("{axle}_{side}_wheel");
-            let l = link(path, robot, &name)?;
-            let m = mass_data(path, l)?;
+            let l = link(robot, &name)?;
+            let m = mass_data(l)?;
             if let Some(r) = l.visual.iter().find_map(|v| match &v.geometry {
                 urdf_rs::Geometry::Cylinder { radius, .. } => Some(*radius),
                 _ => None,
             }) {
                 wheel_radius = r;
             }
-            let j = joint(path, robot, &format!("{name}_spin"), Continuous, parent, &name)?;
-            let axis = unit(path, &j.name, j.axis.xyz.0)?;
+            let j = joint(robot, &format!("{name}_spin"), Continuous, parent, &name)?;
+            let axis = unit(&j.name, j.axis.xyz.0)?;
             if (axis[1] - 1.0).abs() > 1e-9 {
-                return Err(Error::input(path, format!("joint {}: axis", j.name), "a wheel spins about y (0 1 0)"));
+                return Err(Error::invalid(format!("joint {}: axis", j.name), "a wheel spins about y (0 1 0)"));
             }
             Ok((m, j.origin.xyz.0))
         };
         let mut front = Vec::new();
         for side in ["left", "right"] {
             let carrier_name = format!("front_{side}_carrier");
-            let carrier = mass_data(path, link(path, robot, &carrier_name)?)?;
+            let carrier = mass_data(link(robot, &carrier_name)?)?;
             let (w, offset) = wheel(side, "front", &carrier_name)?;
             if offset.iter().any(|v| v.abs() > 1e-9) {
-                return Err(Error::input(
-                    path,
+                return Err(Error::invalid(
                     format!("joint front_{side}_wheel_spin: origin"),
                     "the front wheel centre must be the carrier origin",
                 ));
             }
             let name = format!("front_{side}_suspension");
-            let j = joint(path, robot, &name, Prismatic, "chassis", &carrier_name)?;
+            let j = joint(robot, &name, Prismatic, "chassis", &carrier_name)?;
             front.push(FrontCorner {
                 carrier: MassData {
                     mass_kg: carrier.mass_kg + w.mass_kg,
@@ -297,38 +288,32 @@ impl Structure {
                     ],
                 },
                 anchor_m: j.origin.xyz.0,
-                axis: unit(path, &name, j.axis.xyz.0)?,
-                limits_m: limits(path, &name, j)?,
+                axis: unit(&name, j.axis.xyz.0)?,
+                limits_m: limits(&name, j)?,
                 spin_inertia_kg_m2: w.inertia_kg_m2[1],
             });
         }
-        let heave_link = link(path, robot, "rear_axle_heave")?;
+        let heave_link = link(robot, "rear_axle_heave")?;
         if heave_link.inertial.mass.value != 0.0 {
-            return Err(Error::input(
-                path,
+            return Err(Error::invalid(
                 "link rear_axle_heave: inertial",
                 "must be massless (it only joins heave and roll)",
             ));
         }
-        let bounce = joint(path, robot, "rear_axle_bounce", Prismatic, "chassis", "rear_axle_heave")?;
-        if unit(path, "rear_axle_bounce", bounce.axis.xyz.0)? != [0.0, 0.0, 1.0] {
-            return Err(Error::input(path, "joint rear_axle_bounce: axis", "must be 0 0 1 (heave along chassis z)"));
+        let bounce = joint(robot, "rear_axle_bounce", Prismatic, "chassis", "rear_axle_heave")?;
+        if unit("rear_axle_bounce", bounce.axis.xyz.0)? != [0.0, 0.0, 1.0] {
+            return Err(Error::invalid("joint rear_axle_bounce: axis", "must be 0 0 1 (heave along chassis z)"));
         }
-        let roll = joint(path, robot, "rear_axle_roll", Revolute, "rear_axle_heave", "rear_axle")?;
-        if unit(path, "rear_axle_roll", roll.axis.xyz.0)? != [1.0, 0.0, 0.0] || roll.origin.xyz.0 != [0.0; 3] {
-            return Err(Error::input(
-                path,
-                "joint rear_axle_roll",
-                "must roll about x (1 0 0) at the heave link origin",
-            ));
+        let roll = joint(robot, "rear_axle_roll", Revolute, "rear_axle_heave", "rear_axle")?;
+        if unit("rear_axle_roll", roll.axis.xyz.0)? != [1.0, 0.0, 0.0] || roll.origin.xyz.0 != [0.0; 3] {
+            return Err(Error::invalid("joint rear_axle_roll", "must roll about x (1 0 0) at the heave link origin"));
         }
-        let axle = mass_data(path, link(path, robot, "rear_axle")?)?;
+        let axle = mass_data(link(robot, "rear_axle")?)?;
         let (wl, ol) = wheel("left", "rear", "rear_axle")?;
         let (wr, or) = wheel("right", "rear", "rear_axle")?;
         for (o, side) in [(ol, "left"), (or, "right")] {
             if o[0].abs() > 1e-9 || o[2].abs() > 1e-9 {
-                return Err(Error::input(
-                    path,
+                return Err(Error::invalid(
                     format!("joint rear_{side}_wheel_spin: origin"),
                     "rear wheels sit on the axle line (x = z = 0)",
                 ));
@@ -348,8 +333,8 @@ impl Structure {
                 ],
             },
             anchor_m: bounce.origin.xyz.0,
-            heave_limits_m: limits(path, "rear_axle_bounce", bounce)?,
-            roll_limits_rad: limits(path, "rear_axle_roll", roll)?,
+            heave_limits_m: limits("rear_axle_bounce", bounce)?,
+            roll_limits_rad: limits("rear_axle_roll", roll)?,
             wheel_y_m: [ol[1], or[1]],
             spin_inertia_kg_m2: wl.inertia_kg_m2[1],
         };

@@ -52,7 +52,7 @@ fn absolute_paths(text: &str) -> String {
 fn the_reference_yaw_rate_is_the_single_track_formula_by_hand() {
     let v = van();
     let full = v.full().unwrap();
-    let tyre = ridelab::verification::tyre::read_tir(&v.resolve(&full.tyre_spec(&v.path).unwrap().0.file)).unwrap();
+    let tyre = ridelab::verification::tyre::read_tir(&v.resolve(&full.tyre_spec().unwrap().0.file)).unwrap();
     let esc = Esc::for_vehicle(&v, full, &tyre).expect("the shipped van has ESC on");
     // The van's understeer gradient, 1.64 deg/g (docs/models.md), in rad per m/s^2, and its
     // wheelbase 1.1508 + 1.3211 m.

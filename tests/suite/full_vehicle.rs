@@ -225,7 +225,7 @@ fn the_van_understeers_through_a_load_degressive_tyre_and_front_compliance_steer
     // understeer gradient is, by hand, K = m_f / C'_f - m_r / C_r with C'_f = 2 C_w / (1 + c C_w)
     // (c: compliance steer per wheel): at least the 1.5 deg/g light commercial vans show.
     let v = van();
-    let tyre_file = v.full().unwrap().tyre_spec(&v.path).unwrap().0.file;
+    let tyre_file = v.full().unwrap().tyre_spec().unwrap().0.file;
     let tyre = ridelab::verification::tyre::read_tir(&v.resolve(&tyre_file)).unwrap();
     let per_load = |fz: f64| tyre.cornering_stiffness_n_per_rad(fz) / fz;
     let loads = [2000.0, 3000.0, 4000.0, 5000.0, 6000.0];

@@ -15,6 +15,7 @@ use crate::common;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use ridelab::foundation::curves::CurvesFile;
+use ridelab::foundation::error::InFile;
 use ridelab::foundation::io::{Table, parse_toml};
 use ridelab::foundation::vehicle::Vehicle;
 use ridelab::verification::manoeuvre::{Manoeuvre, ManoeuvreSpec};
@@ -228,7 +229,7 @@ fn fuzz_curves_files() {
     let seed = study.join("optimised.toml");
     fuzz("curves", seed.to_str().unwrap(), 1, |t| {
         let p = scratch_file(&dir, "c.toml", t);
-        contract("curves", CurvesFile::load(&p).and_then(|c| c.check_against(&p, &van).map(|_| c.apply(&van))))
+        contract("curves", CurvesFile::load(&p).and_then(|c| c.check_against(&van).in_file(&p).map(|_| c.apply(&van))))
     });
 }
 

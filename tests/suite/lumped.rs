@@ -27,7 +27,7 @@ fn linear_quarter_car() -> QuarterCar {
     QuarterCar {
         sprung_mass_kg: 300.0,
         unsprung_mass_kg: 40.0,
-        strut: Strut::from_spec(Path::new("test"), "strut", &spec, 300.0 * GRAVITY_M_S2).unwrap(),
+        strut: Strut::from_spec("strut", &spec, 300.0 * GRAVITY_M_S2).unwrap(),
         tyre: VerticalTyre { stiffness_n_per_m: 200_000.0, damping_n_s_per_m: 100.0 },
     }
 }
@@ -148,7 +148,6 @@ fn undamped_linear_quarter_car_conserves_energy() {
     // With no damping the same energy is a constant of motion; RK4 at 1 kHz keeps it to 1e-6.
     let mut qc = linear_quarter_car();
     qc.strut = Strut::from_spec(
-        Path::new("test"),
         "strut",
         &StrutSpec {
             spring: SpringSpec::Linear { rate_n_per_m: 20_000.0 },

@@ -40,7 +40,7 @@ fn iso3888_1_cones_follow_the_standard_for_the_van_width() {
     // from the entry; section 3's centre line 3.5 m to the left.
     let file = Path::new("manoeuvres/iso3888-1.toml");
     let spec = ManoeuvreSpec::load(file).unwrap();
-    let course = spec.course(file, 1.844).unwrap();
+    let course = spec.course(1.844).unwrap();
     let x0 = 200.0;
     let expect = [(x0, 0.0, 2.2784), (x0 + 45.0, 3.5, 2.4628), (x0 + 95.0, 0.0, 2.6472)];
     for (i, (xs, yc, w)) in expect.iter().enumerate() {
@@ -353,7 +353,7 @@ fn iso3888_2_cones_follow_the_standard_for_the_van_width() {
     // sections at 0, 25.5 and 49 m from the entry, 61 m in all.
     let file = Path::new("manoeuvres/iso3888-2.toml");
     let spec = ManoeuvreSpec::load(file).unwrap();
-    let course = spec.course(file, 1.844).unwrap();
+    let course = spec.course(1.844).unwrap();
     let x0 = 80.0;
     let c = &course.cones;
     assert!((c[0].x_m - x0).abs() < 1e-9 && (c[0].y_m - 1.1392).abs() < 1e-9 && (c[1].y_m + 1.1392).abs() < 1e-9);

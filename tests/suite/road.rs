@@ -3,6 +3,7 @@
 //! interpolation, and the class table of ISO 8608.
 
 use rand::{RngExt, SeedableRng};
+use ridelab::foundation::error::InFile;
 use ridelab::foundation::road::*;
 use ridelab::foundation::signal::*;
 use std::path::{Path, PathBuf};
@@ -373,7 +374,7 @@ disturbances = [
     assert_eq!(spec.n_min_cycle_per_m, 0.01);
     assert_eq!(spec.n_max_cycle_per_m, 10.0);
     assert_eq!(spec.disturbances[1].track(), Track::Both);
-    spec.validate(file, "road").unwrap();
+    spec.validate("road").unwrap();
     let iso: RoadSpec = ridelab::foundation::io::parse_toml(
         file,
         "length_m = 100.0\ndx_m = 0.1\nseed = 1\nspectrum = { type = \"iso8608\", class = \"C\" }\n",
@@ -389,7 +390,7 @@ disturbances = [
     let bad = |f: fn(&mut RoadSpec), key: &str| {
         let mut s = spec.clone();
         f(&mut s);
-        let e = s.validate(file, "road").unwrap_err().to_string();
+        let e = s.validate("road").in_file(file).unwrap_err().to_string();
         assert!(e.starts_with(&format!("vehicle.toml: {key}: ")), "{e}");
     };
     bad(|s| s.length_m = -1.0, "road.length_m");

@@ -4,7 +4,6 @@
 use super::DamperSpec;
 use crate::foundation::error::{Error, Result};
 use serde::Serialize;
-use std::path::Path;
 
 /// Result of fitting seed eq 16 to a measured damper curve.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -140,18 +139,18 @@ fn linear_amplitudes(v: &[f64], f: &[f64], k: f64, q: f64) -> Option<(f64, f64, 
 /// Refused: equal forces (nothing to fit) and a fitted curve that does not oppose motion (the
 /// check the vehicle file's damper gets). [`ExponentialFit::warnings`] says when the fit is
 /// ill-conditioned or poor.
-pub fn fit_exponential_damper(file: &Path, v_m_s: &[f64], f_n: &[f64]) -> Result<ExponentialFit> {
+pub fn fit_exponential_damper(v_m_s: &[f64], f_n: &[f64]) -> Result<ExponentialFit> {
     if v_m_s.len() < 5 {
-        return Err(Error::input(file, "rows", "need at least 5 points to fit 4 parameters"));
+        return Err(Error::invalid("rows", "need at least 5 points to fit 4 parameters"));
     }
     let v_span = v_m_s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if v_span <= 0.0 {
-        return Err(Error::input(file, "v_m_s", "velocities are all zero"));
+        return Err(Error::invalid("v_m_s", "velocities are all zero"));
     }
     let f_span = f_n.iter().fold(0.0f64, |m, f| m.max(f.abs()));
     let mean = f_n.iter().sum::<f64>() / f_n.len() as f64;
     if f_n.iter().all(|f| (f - mean).abs() <= 1e-12 * f_span.max(1e-300)) {
-        return Err(Error::input(file, "f_n", "forces are all equal: a damper with no damping, nothing to fit"));
+        return Err(Error::invalid("f_n", "forces are all equal: a damper with no damping, nothing to fit"));
     }
     let mut best: Option<(f64, [f64; 4])> = None;
     let grid: Vec<f64> = (1..=24).map(|i| i as f64 * 0.25 / v_span).collect();
@@ -164,7 +163,7 @@ pub fn fit_exponential_damper(file: &Path, v_m_s: &[f64], f_n: &[f64]) -> Result
             }
         }
     }
-    let (_, p0) = best.ok_or_else(|| Error::input(file, "f_n", "no start point gives a finite fit"))?;
+    let (_, p0) = best.ok_or_else(|| Error::invalid("f_n", "no start point gives a finite fit"))?;
     let start = nalgebra::Vector4::new(p0[0], p0[1].sqrt(), p0[2], p0[3].sqrt());
     let problem = Eq16Problem { v: v_m_s.to_vec(), f: f_n.to_vec(), p: start };
     let (solved, _report) = levenberg_marquardt::LevenbergMarquardt::new().minimize(problem);
@@ -195,16 +194,12 @@ pub fn fit_exponential_damper(file: &Path, v_m_s: &[f64], f_n: &[f64]) -> Result
         rms_error_n: (ss_res / n).sqrt(),
         ..fit
     };
-    super::Damper::from_spec(file, "f_n", &fit.spec()).map_err(|e| {
+    super::Damper::from_spec("f_n", &fit.spec()).map_err(|e| {
         let why = match e {
-            Error::Input { reason, .. } => reason,
+            Error::Invalid { reason, .. } => reason,
             other => other.to_string(),
         };
-        Error::input(
-            file,
-            "f_n",
-            format!("the fitted eq 16 curve is no damper: {why}; are the forces extension-positive?"),
-        )
+        Error::invalid("f_n", format!("the fitted eq 16 curve is no damper: {why}; are the forces extension-positive?"))
     })?;
     Ok(fit)
 }

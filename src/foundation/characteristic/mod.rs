@@ -23,7 +23,6 @@ pub use table::MonotoneTable;
 
 use crate::foundation::error::{Error, Result, check_positive};
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// A spring as written in a vehicle file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -98,15 +97,15 @@ pub enum Spring {
 
 impl Spring {
     /// Checks the spec and builds the spring; `key` is the spec's key path for errors.
-    pub fn from_spec(file: &Path, key: &str, spec: &SpringSpec) -> Result<Self> {
+    pub fn from_spec(key: &str, spec: &SpringSpec) -> Result<Self> {
         match spec {
             SpringSpec::Linear { rate_n_per_m } => {
-                Ok(Spring::Linear(check_positive(file, &format!("{key}.rate_n_per_m"), *rate_n_per_m)?))
+                Ok(Spring::Linear(check_positive(&format!("{key}.rate_n_per_m"), *rate_n_per_m)?))
             }
             SpringSpec::Table { compression_m, force_n } => {
-                let t = MonotoneTable::new(file, &format!("{key}.force_n"), compression_m, force_n)?;
+                let t = MonotoneTable::new(&format!("{key}.force_n"), compression_m, force_n)?;
                 if t.y()[t.y().len() - 1] <= t.y()[0] {
-                    return Err(Error::input(file, format!("{key}.force_n"), "spring table has zero stiffness"));
+                    return Err(Error::invalid(format!("{key}.force_n"), "spring table has zero stiffness"));
                 }
                 Ok(Spring::Table(t))
             }
@@ -179,23 +178,23 @@ pub enum Damper {
 
 impl Damper {
     /// Checks the spec and builds the damper.
-    pub fn from_spec(file: &Path, key: &str, spec: &DamperSpec) -> Result<Self> {
+    pub fn from_spec(key: &str, spec: &DamperSpec) -> Result<Self> {
         let d = match spec {
             DamperSpec::Linear { coefficient_n_s_per_m } => {
-                Damper::Linear(check_positive(file, &format!("{key}.coefficient_n_s_per_m"), *coefficient_n_s_per_m)?)
+                Damper::Linear(check_positive(&format!("{key}.coefficient_n_s_per_m"), *coefficient_n_s_per_m)?)
             }
             DamperSpec::Exponential { a_n, k_s_per_m, b_n, q_s_per_m } => {
                 for (name, v) in [("a_n", a_n), ("k_s_per_m", k_s_per_m), ("b_n", b_n), ("q_s_per_m", q_s_per_m)] {
                     if !v.is_finite() {
-                        return Err(Error::input(file, format!("{key}.{name}"), "must be finite"));
+                        return Err(Error::invalid(format!("{key}.{name}"), "must be finite"));
                     }
                 }
                 Damper::Exponential { a: *a_n, k: *k_s_per_m, b: *b_n, q: *q_s_per_m }
             }
             DamperSpec::Table { velocity_m_s, force_n } => {
-                let t = MonotoneTable::new(file, &format!("{key}.force_n"), velocity_m_s, force_n)?;
+                let t = MonotoneTable::new(&format!("{key}.force_n"), velocity_m_s, force_n)?;
                 if t.y()[t.y().len() - 1] <= t.y()[0] {
-                    return Err(Error::input(file, format!("{key}.force_n"), "damper table has zero damping"));
+                    return Err(Error::invalid(format!("{key}.force_n"), "damper table has zero damping"));
                 }
                 Damper::Table(t)
             }
@@ -204,8 +203,7 @@ impl Damper {
         for v in [-2.0, -1.0, -0.5, -0.1, 0.1, 0.5, 1.0, 2.0] {
             let f = d.force_n(v) - d.force_n(0.0);
             if f * v <= 0.0 {
-                return Err(Error::input(
-                    file,
+                return Err(Error::invalid(
                     key,
                     format!("damper force must oppose motion (at v = {v} m/s it is {f:.1} N relative to v = 0)"),
                 ));
@@ -249,11 +247,11 @@ impl Stop {
     }
 }
 
-fn check_stop(file: &Path, key: &str, s: &StopSpec) -> Result<()> {
-    check_positive(file, &format!("{key}.clearance_m"), s.clearance_m)?;
-    check_positive(file, &format!("{key}.rate_n_per_m"), s.rate_n_per_m)?;
+fn check_stop(key: &str, s: &StopSpec) -> Result<()> {
+    check_positive(&format!("{key}.clearance_m"), s.clearance_m)?;
+    check_positive(&format!("{key}.rate_n_per_m"), s.rate_n_per_m)?;
     if !s.cubic_n_per_m3.is_finite() || s.cubic_n_per_m3 < 0.0 {
-        return Err(Error::input(file, format!("{key}.cubic_n_per_m3"), "must be finite and >= 0"));
+        return Err(Error::invalid(format!("{key}.cubic_n_per_m3"), "must be finite and >= 0"));
     }
     Ok(())
 }
@@ -307,13 +305,13 @@ pub struct Strut {
 impl Strut {
     /// Builds a strut. `design_load_n` is the static load the strut carries; with the base spring
     /// it fixes the design ride position from which stop clearances are measured.
-    pub fn from_spec(file: &Path, key: &str, spec: &StrutSpec, design_load_n: f64) -> Result<Self> {
-        let spring = Spring::from_spec(file, &format!("{key}.spring"), &spec.spring)?;
-        let damper = Damper::from_spec(file, &format!("{key}.damper"), &spec.damper)?;
+    pub fn from_spec(key: &str, spec: &StrutSpec, design_load_n: f64) -> Result<Self> {
+        let spring = Spring::from_spec(&format!("{key}.spring"), &spec.spring)?;
+        let damper = Damper::from_spec(&format!("{key}.damper"), &spec.damper)?;
         let x_design = spring.compression_for_force_m(design_load_n);
         let mut bump = None;
         if let Some(s) = &spec.bump_stop {
-            check_stop(file, &format!("{key}.bump_stop"), s)?;
+            check_stop(&format!("{key}.bump_stop"), s)?;
             bump = Some(Stop {
                 contact_compression_m: x_design + s.clearance_m,
                 rate_n_per_m: s.rate_n_per_m,
@@ -322,7 +320,7 @@ impl Strut {
         }
         let mut rebound = None;
         if let Some(s) = &spec.rebound_stop {
-            check_stop(file, &format!("{key}.rebound_stop"), s)?;
+            check_stop(&format!("{key}.rebound_stop"), s)?;
             rebound = Some(Stop {
                 contact_compression_m: x_design - s.clearance_m,
                 rate_n_per_m: s.rate_n_per_m,

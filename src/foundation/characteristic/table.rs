@@ -2,7 +2,6 @@
 //! curve, with straight-line extrapolation: the spring and damper tables of a vehicle file.
 
 use crate::foundation::error::{Error, Result};
-use std::path::Path;
 
 /// Largest |abscissa| of a table: compression (m) or velocity (m/s). A suspension's travel and
 /// damper speeds stay far inside it; beyond it the cubic's arithmetic loses its meaning.
@@ -45,24 +44,19 @@ impl MonotoneTable {
     /// Builds the table (abscissae within [`MAX_ABSCISSA`], forces within [`MAX_FORCE_N`]); `x` must be strictly increasing and `y` non-decreasing (a spring or damper
     /// whose force falls with deflection or velocity is not physical). `key` names the table in
     /// errors.
-    pub fn new(file: &Path, key: &str, x: &[f64], y: &[f64]) -> Result<Self> {
+    pub fn new(key: &str, x: &[f64], y: &[f64]) -> Result<Self> {
         if x.len() != y.len() {
-            return Err(Error::input(
-                file,
-                key,
-                format!("the two columns differ in length ({} and {})", x.len(), y.len()),
-            ));
+            return Err(Error::invalid(key, format!("the two columns differ in length ({} and {})", x.len(), y.len())));
         }
         if x.len() < 2 {
-            return Err(Error::input(file, key, "a table needs at least two points"));
+            return Err(Error::invalid(key, "a table needs at least two points"));
         }
         for (i, (&xi, &yi)) in x.iter().zip(y).enumerate() {
             if !xi.is_finite() || !yi.is_finite() {
-                return Err(Error::input(file, format!("{key}[{i}]"), "values must be finite"));
+                return Err(Error::invalid(format!("{key}[{i}]"), "values must be finite"));
             }
             if xi.abs() > MAX_ABSCISSA || yi.abs() > MAX_FORCE_N {
-                return Err(Error::input(
-                    file,
+                return Err(Error::invalid(
                     format!("{key}[{i}]"),
                     format!(
                         "({xi}, {yi}) lies beyond what a suspension sees (|x| <= {MAX_ABSCISSA} m or m/s, |F| <= {MAX_FORCE_N:e} N)"
@@ -73,22 +67,19 @@ impl MonotoneTable {
         let span = x[x.len() - 1] - x[0];
         for i in 1..x.len() {
             if x[i] > x[i - 1] && x[i] - x[i - 1] < 1e-6 * span {
-                return Err(Error::input(
-                    file,
+                return Err(Error::invalid(
                     format!("{key}[{i}]"),
                     format!("{:e} is too close to {:e} (the slope between them would overflow)", x[i], x[i - 1]),
                 ));
             }
             if x[i] <= x[i - 1] {
-                return Err(Error::input(
-                    file,
+                return Err(Error::invalid(
                     format!("{key}[{i}]"),
                     format!("abscissae must increase strictly ({} after {})", x[i], x[i - 1]),
                 ));
             }
             if y[i] < y[i - 1] {
-                return Err(Error::input(
-                    file,
+                return Err(Error::invalid(
                     format!("{key}[{i}]"),
                     format!("force must not decrease ({} after {}): not monotone", y[i], y[i - 1]),
                 ));

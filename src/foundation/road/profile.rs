@@ -3,7 +3,7 @@
 
 use super::key;
 use super::spectrum::{ISO_FIT_BAND_CYCLE_PER_M, N0_CYCLE_PER_M, RoadClass, Spectrum, classify};
-use crate::foundation::error::{Error, Result};
+use crate::foundation::error::{Error, InFile, Result};
 use crate::foundation::io::{Table, csv_string};
 use crate::foundation::signal::{Psd, octave_band_means, rms, welch_psd};
 use rand::{RngExt, SeedableRng};
@@ -127,8 +127,8 @@ impl Disturbance {
 
     /// Checks it against a road of `road_length_m` sampled at `dx_m`; keys are
     /// `{key_prefix}.length_m` etc.
-    pub fn validate(&self, file: &Path, key_prefix: &str, road_length_m: f64, dx_m: f64) -> Result<()> {
-        let err = |name: &str, reason: String| Err(Error::input(file, key(key_prefix, name), reason));
+    pub fn validate(&self, key_prefix: &str, road_length_m: f64, dx_m: f64) -> Result<()> {
+        let err = |name: &str, reason: String| Err(Error::invalid(key(key_prefix, name), reason));
         let (x_m, extent) = match *self {
             Disturbance::Bump { x_m, length_m, height_m, .. } => {
                 if !(height_m.is_finite() && height_m > 0.0 && height_m <= MAX_DISTURBANCE_M) {
@@ -268,28 +268,26 @@ impl RoadSpec {
 
     /// Checks every field; keys are `{key_prefix}.length_m`, `{key_prefix}.spectrum.c`,
     /// `{key_prefix}.disturbances[2].x_m` ...
-    pub fn validate(&self, file: &Path, key_prefix: &str) -> Result<()> {
+    pub fn validate(&self, key_prefix: &str) -> Result<()> {
         let k = |name: &str| key(key_prefix, name);
-        self.spectrum.validate(file, &k("spectrum"))?;
+        self.spectrum.validate(&k("spectrum"))?;
         let positive = |name: &str, v: f64| -> Result<()> {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(Error::input(file, k(name), format!("must be a finite number > 0, got {v}")))
+                Err(Error::invalid(k(name), format!("must be a finite number > 0, got {v}")))
             }
         };
         positive("length_m", self.length_m)?;
         positive("dx_m", self.dx_m)?;
         if self.dx_m >= self.length_m / 4.0 {
-            return Err(Error::input(
-                file,
+            return Err(Error::invalid(
                 k("dx_m"),
                 format!("must be below length_m / 4 = {}, got {}", self.length_m / 4.0, self.dx_m),
             ));
         }
         if self.length_m / self.dx_m + 1.0 > MAX_SAMPLES {
-            return Err(Error::input(
-                file,
+            return Err(Error::invalid(
                 k("dx_m"),
                 format!(
                     "{} m at {} m spacing is {:.0} samples, above the limit of {MAX_SAMPLES:.0}; use a coarser dx_m or a shorter road",
@@ -299,42 +297,39 @@ impl RoadSpec {
                 ),
             ));
         }
-        self.validate_band(file, key_prefix)?;
+        self.validate_band(key_prefix)?;
         let length = (self.samples() - 1) as f64 * self.dx_m;
         for (i, d) in self.disturbances.iter().enumerate() {
-            d.validate(file, &k(&format!("disturbances[{i}]")), length, self.dx_m)?;
+            d.validate(&k(&format!("disturbances[{i}]")), length, self.dx_m)?;
         }
         Ok(())
     }
 
     /// Checks the spectral band: `0 < n_min < n_max`, `n_min` below the Nyquist frequency, at
     /// least one spectral line in it.
-    fn validate_band(&self, file: &Path, key_prefix: &str) -> Result<()> {
+    fn validate_band(&self, key_prefix: &str) -> Result<()> {
         let k = |name: &str| key(key_prefix, name);
         for (name, v) in [("n_min_cycle_per_m", self.n_min_cycle_per_m), ("n_max_cycle_per_m", self.n_max_cycle_per_m)]
         {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::input(file, k(name), format!("must be a finite number > 0, got {v}")));
+                return Err(Error::invalid(k(name), format!("must be a finite number > 0, got {v}")));
             }
         }
         if self.n_min_cycle_per_m >= self.n_max_cycle_per_m {
-            return Err(Error::input(
-                file,
+            return Err(Error::invalid(
                 k("n_min_cycle_per_m"),
                 format!("must be below n_max_cycle_per_m = {}, got {}", self.n_max_cycle_per_m, self.n_min_cycle_per_m),
             ));
         }
         let nyquist = 0.5 / self.dx_m;
         if self.n_min_cycle_per_m >= nyquist {
-            return Err(Error::input(
-                file,
+            return Err(Error::invalid(
                 k("n_min_cycle_per_m"),
                 format!("must be below the Nyquist frequency 1 / (2 dx_m) = {nyquist}, got {}", self.n_min_cycle_per_m),
             ));
         }
         if self.lines().is_empty() {
-            return Err(Error::input(
-                file,
+            return Err(Error::invalid(
                 k("n_min_cycle_per_m"),
                 format!(
                     "band [{}, {}] cycle/m holds no spectral line at spacing 1 / (N dx_m) = {}; lengthen the road or widen the band",
@@ -366,7 +361,7 @@ impl Profile {
     /// # Panics
     /// If `spec` fails [`RoadSpec::validate`]; validate user input first to get a proper error.
     pub fn synthesize(spec: &RoadSpec) -> Profile {
-        if let Err(e) = spec.validate(Path::new("<road spec>"), "road") {
+        if let Err(e) = spec.validate("road") {
             panic!("Profile::synthesize: invalid spec: {e}");
         }
         let n = spec.samples();
@@ -510,7 +505,7 @@ impl Profile {
     /// [`Profile::to_csv`] reads back bit for bit.
     pub fn read_csv(path: &Path) -> Result<Profile> {
         let table = Table::read(path, &CSV_COLUMNS)?;
-        let step = table.uniform_step(path, "x_m")?;
+        let step = table.uniform_step("x_m").in_file(path)?;
         let x = table.column("x_m");
         if x[0].abs() > 1e-9 * step {
             return Err(Error::input(path, "x_m", format!("must start at 0, starts at {}", x[0])));

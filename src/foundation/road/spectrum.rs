@@ -3,7 +3,6 @@
 use super::key;
 use crate::foundation::error::{Error, Result};
 use std::fmt;
-use std::path::Path;
 use std::str::FromStr;
 
 /// ISO 8608 reference spatial frequency `n0`, cycle/m.
@@ -158,19 +157,19 @@ impl Spectrum {
     }
 
     /// Checks the parameters; keys are `{key_prefix}.c` etc.
-    pub fn validate(&self, file: &Path, key_prefix: &str) -> Result<()> {
+    pub fn validate(&self, key_prefix: &str) -> Result<()> {
         let positive = |name: &str, v: f64| -> Result<()> {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(Error::input(file, key(key_prefix, name), format!("must be a finite number > 0, got {v}")))
+                Err(Error::invalid(key(key_prefix, name), format!("must be a finite number > 0, got {v}")))
             }
         };
         let waviness = |v: f64| -> Result<()> {
             if v.is_finite() && v > 0.0 && v <= 10.0 {
                 Ok(())
             } else {
-                Err(Error::input(file, key(key_prefix, "waviness"), format!("must lie in (0, 10], got {v}")))
+                Err(Error::invalid(key(key_prefix, "waviness"), format!("must lie in (0, 10], got {v}")))
             }
         };
         match self {

@@ -3,7 +3,6 @@
 
 use crate::foundation::error::{Error, Result, check_range};
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// Electronic stability control (`[full_vehicle.esc]`): yaw-rate and sideslip control by
 /// differential braking through the brake system, engine torque reduction and roll-over
@@ -48,10 +47,9 @@ pub struct EscSpec {
 impl EscSpec {
     /// Each key finite and within its stated range; the ESC needs the brake system's
     /// `[full_vehicle.brake_control]` (`has_brake_control`), through which it brakes.
-    pub fn check(&self, f: &Path, has_brake_control: bool) -> Result<()> {
+    pub fn check(&self, has_brake_control: bool) -> Result<()> {
         if !has_brake_control {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 "full_vehicle.esc",
                 "needs [full_vehicle.brake_control]: the ESC brakes through ABS and EBD",
             ));
@@ -74,7 +72,7 @@ impl EscSpec {
             ("rom_wheel_torque_n_m", self.rom_wheel_torque_n_m, 0.0, 2e4),
             ("rom_hold_s", self.rom_hold_s, 0.0, 5.0),
         ] {
-            check_range(f, &key(k), v, lo, hi)?;
+            check_range(&key(k), v, lo, hi)?;
         }
         Ok(())
     }

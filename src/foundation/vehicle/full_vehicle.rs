@@ -6,7 +6,7 @@ use super::Vehicle;
 use super::esc::EscSpec;
 use crate::foundation::error::{Error, Result, check_positive, check_range};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Full-vehicle data: the rigid-body structure (URDF), the tyre property file, suspension
 /// geometry, steering, driveline, brakes and aerodynamics. Paths are relative to the vehicle file.
@@ -74,19 +74,18 @@ pub struct TyreModelSpec {
 
 impl FullVehicleSpec {
     /// The tyre model and its file: `[full_vehicle.tyre]`, or `tyre_file` read as the Magic
-    /// Formula; with the vehicle-file key that gave it. An error naming `file` unless exactly one
-    /// of the two is given.
-    pub fn tyre_spec(&self, file: &Path) -> Result<(TyreModelSpec, &'static str)> {
+    /// Formula; with the vehicle-file key that gave it. An error unless exactly one of the two is
+    /// given.
+    pub fn tyre_spec(&self) -> Result<(TyreModelSpec, &'static str)> {
         match (&self.tyre, &self.tyre_file) {
             (Some(t), None) => Ok((t.clone(), "full_vehicle.tyre.model")),
             (None, Some(f)) => {
                 Ok((TyreModelSpec { model: "magic_formula".into(), file: f.clone() }, "full_vehicle.tyre_file"))
             }
             (Some(_), Some(_)) => {
-                Err(Error::input(file, "full_vehicle.tyre", "give either [full_vehicle.tyre] or tyre_file, not both"))
+                Err(Error::invalid("full_vehicle.tyre", "give either [full_vehicle.tyre] or tyre_file, not both"))
             }
-            (None, None) => Err(Error::input(
-                file,
+            (None, None) => Err(Error::invalid(
                 "full_vehicle.tyre",
                 "missing: give [full_vehicle.tyre] with model and file (or tyre_file)",
             )),
@@ -136,62 +135,56 @@ impl Vehicle {
 
 /// Checks `[full_vehicle]`: each number in its range, and `[full_vehicle.brake_control]` when
 /// given ([`check_brake_control`]).
-pub(super) fn check_full_vehicle(f: &Path, fv: &FullVehicleSpec) -> Result<()> {
-    check_range(f, "full_vehicle.front_roll_centre_height_m", fv.front_roll_centre_height_m, -0.5, 1.0)?;
-    check_range(f, "full_vehicle.steering_ratio", fv.steering_ratio, 1.0, 100.0)?;
-    check_positive(f, "full_vehicle.max_handwheel_rate_deg_s", fv.max_handwheel_rate_deg_s)?;
-    check_range(f, "full_vehicle.max_road_wheel_angle_rad", fv.max_road_wheel_angle_rad, 0.01, 1.5)?;
-    check_range(f, "full_vehicle.ackermann_fraction", fv.ackermann_fraction, 0.0, 1.5)?;
+pub(super) fn check_full_vehicle(fv: &FullVehicleSpec) -> Result<()> {
+    check_range("full_vehicle.front_roll_centre_height_m", fv.front_roll_centre_height_m, -0.5, 1.0)?;
+    check_range("full_vehicle.steering_ratio", fv.steering_ratio, 1.0, 100.0)?;
+    check_positive("full_vehicle.max_handwheel_rate_deg_s", fv.max_handwheel_rate_deg_s)?;
+    check_range("full_vehicle.max_road_wheel_angle_rad", fv.max_road_wheel_angle_rad, 0.01, 1.5)?;
+    check_range("full_vehicle.ackermann_fraction", fv.ackermann_fraction, 0.0, 1.5)?;
     check_range(
-        f,
         "full_vehicle.lateral_force_compliance_steer_deg_per_kn",
         fv.lateral_force_compliance_steer_deg_per_kn,
         0.0,
         2.0,
     )?;
-    check_range(f, "full_vehicle.brake_front_share", fv.brake_front_share, 0.0, 1.0)?;
-    check_positive(f, "full_vehicle.max_brake_torque_n_m", fv.max_brake_torque_n_m)?;
-    check_positive(f, "full_vehicle.max_drive_torque_n_m", fv.max_drive_torque_n_m)?;
-    check_positive(f, "full_vehicle.max_drive_power_w", fv.max_drive_power_w)?;
-    check_range(f, "full_vehicle.rolling_resistance_coefficient", fv.rolling_resistance_coefficient, 0.0, 0.2)?;
-    check_range(f, "full_vehicle.drag_area_m2", fv.drag_area_m2, 0.0, 50.0)?;
-    check_range(f, "full_vehicle.air_density_kg_m3", fv.air_density_kg_m3, 0.0, 5.0)?;
+    check_range("full_vehicle.brake_front_share", fv.brake_front_share, 0.0, 1.0)?;
+    check_positive("full_vehicle.max_brake_torque_n_m", fv.max_brake_torque_n_m)?;
+    check_positive("full_vehicle.max_drive_torque_n_m", fv.max_drive_torque_n_m)?;
+    check_positive("full_vehicle.max_drive_power_w", fv.max_drive_power_w)?;
+    check_range("full_vehicle.rolling_resistance_coefficient", fv.rolling_resistance_coefficient, 0.0, 0.2)?;
+    check_range("full_vehicle.drag_area_m2", fv.drag_area_m2, 0.0, 50.0)?;
+    check_range("full_vehicle.air_density_kg_m3", fv.air_density_kg_m3, 0.0, 5.0)?;
     if let Some(b) = &fv.brake_control {
-        check_brake_control(f, b)?;
+        check_brake_control(b)?;
     }
     if let Some(e) = &fv.esc {
-        e.check(f, fv.brake_control.is_some())?;
+        e.check(fv.brake_control.is_some())?;
     }
-    fv.tyre_spec(f)?;
+    fv.tyre_spec()?;
     Ok(())
 }
 
 /// Checks `[full_vehicle.brake_control]`: positive rates, the ABS slip band inside (0, 1) and
 /// ascending, a non-negative ABS speed, an EBD margin in (0, 0.5).
-fn check_brake_control(f: &Path, b: &BrakeControlSpec) -> Result<()> {
+fn check_brake_control(b: &BrakeControlSpec) -> Result<()> {
     let key = |k: &str| format!("full_vehicle.brake_control.{k}");
-    check_positive(f, &key("torque_rate_n_m_s"), b.torque_rate_n_m_s)?;
-    check_positive(f, &key("release_rate_n_m_s"), b.release_rate_n_m_s)?;
+    check_positive(&key("torque_rate_n_m_s"), b.torque_rate_n_m_s)?;
+    check_positive(&key("release_rate_n_m_s"), b.release_rate_n_m_s)?;
     let [low, high] = b.abs_slip_band;
     for s in [low, high] {
         if !s.is_finite() || s <= 0.0 || s >= 1.0 {
-            return Err(Error::input(f, key("abs_slip_band"), format!("each slip must lie in (0, 1), got {s}")));
+            return Err(Error::invalid(key("abs_slip_band"), format!("each slip must lie in (0, 1), got {s}")));
         }
     }
     if low >= high {
-        return Err(Error::input(
-            f,
+        return Err(Error::invalid(
             key("abs_slip_band"),
             format!("must be [low, high] with low < high, got [{low}, {high}]"),
         ));
     }
-    check_range(f, &key("abs_min_speed_m_s"), b.abs_min_speed_m_s, 0.0, 10.0)?;
+    check_range(&key("abs_min_speed_m_s"), b.abs_min_speed_m_s, 0.0, 10.0)?;
     if !(b.ebd_slip_margin.is_finite() && b.ebd_slip_margin > 0.0 && b.ebd_slip_margin < 0.5) {
-        return Err(Error::input(
-            f,
-            key("ebd_slip_margin"),
-            format!("must lie in (0, 0.5), got {}", b.ebd_slip_margin),
-        ));
+        return Err(Error::invalid(key("ebd_slip_margin"), format!("must lie in (0, 0.5), got {}", b.ebd_slip_margin)));
     }
     Ok(())
 }

@@ -4,9 +4,8 @@
 use super::mass::{Combination, sprung_axle_shares_kg};
 use super::{Vehicle, VehicleSpec};
 use crate::foundation::characteristic::Spring;
-use crate::foundation::error::{Error, Result, check_positive};
+use crate::foundation::error::{Error, InFile, Result, check_positive};
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// Mass ratings (`[ratings]`, kg): the gross vehicle mass (GVM, GVWR in US usage) and the gross
 /// axle weight ratings (GAWR). An axle's load is its share of the sprung mass plus its unsprung
@@ -81,20 +80,18 @@ impl Vehicle {
     /// unique. A case's payload is checked when it is applied ([`Vehicle::with_load_case`]), so a
     /// file whose springs cannot carry a case still serves every other use.
     pub(super) fn check_ratings_and_cases(&self) -> Result<()> {
-        let f = &self.path;
         if let Some(r) = &self.spec.ratings {
-            check_positive(f, "ratings.gross_vehicle_mass_kg", r.gross_vehicle_mass_kg)?;
-            check_positive(f, "ratings.front_axle_kg", r.front_axle_kg)?;
-            check_positive(f, "ratings.rear_axle_kg", r.rear_axle_kg)?;
-            self.check_within_ratings(f, "mass.total_kg", "the vehicle as written")?;
+            check_positive("ratings.gross_vehicle_mass_kg", r.gross_vehicle_mass_kg)?;
+            check_positive("ratings.front_axle_kg", r.front_axle_kg)?;
+            check_positive("ratings.rear_axle_kg", r.rear_axle_kg)?;
+            self.check_within_ratings("mass.total_kg", "the vehicle as written")?;
         }
         for (i, case) in self.spec.load_case.iter().enumerate() {
             if case.name.trim().is_empty() {
-                return Err(Error::input(f, format!("load_case[{i}].name"), "must not be empty"));
+                return Err(Error::invalid(format!("load_case[{i}].name"), "must not be empty"));
             }
             if self.spec.load_case[..i].iter().any(|c| c.name == case.name) {
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     format!("load_case[{i}].name"),
                     format!("case \"{}\" is named twice", case.name),
                 ));
@@ -102,19 +99,18 @@ impl Vehicle {
             // Numbers finite on load; where the payload sits and what it does is checked when
             // the case is applied.
             let key = |k: &str| format!("load_case[{i}].{k}");
-            check_positive(f, &key("payload_kg"), case.payload_kg)?;
+            check_positive(&key("payload_kg"), case.payload_kg)?;
             for (k, v) in [
                 ("payload_x_m", case.payload_x_m),
                 ("payload_y_m", case.payload_y_m),
                 ("payload_cg_height_m", case.payload_cg_height_m),
             ] {
                 if !v.is_finite() {
-                    return Err(Error::input(f, key(k), format!("case \"{}\": must be finite, got {v}", case.name)));
+                    return Err(Error::invalid(key(k), format!("case \"{}\": must be finite, got {v}", case.name)));
                 }
             }
             if case.payload_inertia_kg_m2.is_some_and(|i| i.iter().any(|x| !x.is_finite() || *x < 0.0)) {
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     key("payload_inertia_kg_m2"),
                     format!("case \"{}\": each inertia must be finite and >= 0", case.name),
                 ));
@@ -124,13 +120,12 @@ impl Vehicle {
     }
 
     /// Total mass and axle loads within `[ratings]` (1 g slack for rounding); errors at `key`.
-    fn check_within_ratings(&self, f: &Path, key: &str, what: &str) -> Result<()> {
+    fn check_within_ratings(&self, key: &str, what: &str) -> Result<()> {
         let Some(r) = &self.spec.ratings else { return Ok(()) };
         let slack = 1e-3;
         let total = self.spec.mass.total_kg;
         if total > r.gross_vehicle_mass_kg + slack {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 key,
                 format!(
                     "{what}: total mass {total:.1} kg exceeds ratings.gross_vehicle_mass_kg = {} kg",
@@ -142,8 +137,7 @@ impl Vehicle {
             ["front", "rear"].iter().zip(self.axle_loads_kg()).zip([r.front_axle_kg, r.rear_axle_kg])
         {
             if load > rating + slack {
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     key,
                     format!("{what}: {name} axle load {load:.1} kg exceeds ratings.{name}_axle_kg = {rating} kg"),
                 ));
@@ -181,7 +175,7 @@ impl Vehicle {
     pub fn with_load_case(&self, name: &str) -> Result<Vehicle> {
         let cases = &self.reference_spec().load_case;
         match cases.iter().position(|c| c.name == name) {
-            Some(i) => self.apply_load_case(i),
+            Some(i) => self.apply_load_case(i).in_file(&self.path),
             None => {
                 let known: Vec<String> = cases.iter().map(|c| format!("\"{}\"", c.name)).collect();
                 Err(Error::input(
@@ -197,16 +191,16 @@ impl Vehicle {
         }
     }
 
-    /// [`Vehicle::with_load_case`] of the case at `index`, with its checks.
+    /// [`Vehicle::with_load_case`] of the case at `index`, with its checks (errors without the
+    /// file: the caller names it).
     fn apply_load_case(&self, index: usize) -> Result<Vehicle> {
-        let f = &self.path;
         let reference = self.reference_spec().clone();
         let case = &reference.load_case[index];
         let key = |k: &str| format!("load_case[{index}].{k}");
         let why = |reason: String| format!("case \"{}\": {reason}", case.name);
         let m_p = case.payload_kg;
         if !m_p.is_finite() || m_p <= 0.0 {
-            return Err(Error::input(f, key("payload_kg"), why(format!("must be a positive mass, got {m_p}"))));
+            return Err(Error::invalid(key("payload_kg"), why(format!("must be a positive mass, got {m_p}"))));
         }
         let g = &reference.geometry;
         let wheelbase = g.cg_to_front_axle_m + g.cg_to_rear_axle_m;
@@ -214,8 +208,7 @@ impl Vehicle {
         let (x_lo, x_hi) = (0.5 * (wheelbase - g.length_m), 0.5 * (wheelbase + g.length_m));
         let x_p = case.payload_x_m;
         if !x_p.is_finite() || x_p < x_lo || x_p > x_hi {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 key("payload_x_m"),
                 why(format!(
                     "{x_p} m behind the front axle lies outside the vehicle (its {} m length spans [{x_lo:.3}, {x_hi:.3}] m)",
@@ -224,8 +217,7 @@ impl Vehicle {
             ));
         }
         if case.payload_y_m != 0.0 {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 key("payload_y_m"),
                 why(format!(
                     "{} m: only 0 is accepted (the lumped models and the full vehicle's statics are left-right symmetric)",
@@ -236,8 +228,7 @@ impl Vehicle {
         let h_p = case.payload_cg_height_m;
         let h_max = 2.0 * g.sprung_cg_height_m;
         if !h_p.is_finite() || h_p <= 0.0 || h_p > h_max {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 key("payload_cg_height_m"),
                 why(format!(
                     "{h_p} m lies outside the vehicle: it must be above the road and at most twice the sprung centre of gravity height ({h_max} m)"
@@ -246,8 +237,7 @@ impl Vehicle {
         }
         let inertia_p = case.payload_inertia_kg_m2.unwrap_or([0.0; 3]);
         if inertia_p.iter().any(|i| !i.is_finite() || *i < 0.0) {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 key("payload_inertia_kg_m2"),
                 why("each inertia must be finite and >= 0".into()),
             ));
@@ -280,15 +270,14 @@ impl Vehicle {
             cg_shift_m: c,
         };
         let loaded = Vehicle { path: self.path.clone(), spec, front, rear, load_case: Some(applied) };
-        loaded.check_within_ratings(f, &key("payload_kg"), &format!("case \"{}\"", case.name))?;
+        loaded.check_within_ratings(&key("payload_kg"), &format!("case \"{}\"", case.name))?;
         for (name, axle) in [("front", &loaded.front), ("rear", &loaded.rear)] {
             let load = axle.corner_sprung_load_n();
             let x = axle.strut.spring.compression_for_force_m(load);
             if let Some(b) = &axle.strut.bump
                 && x >= b.contact_compression_m
             {
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     key("payload_kg"),
                     why(format!(
                         "bottoms the {name} spring at rest: {load:.0} N a corner compresses it {:.1} mm, onto its bump stop (contact at {:.1} mm)",
@@ -300,8 +289,7 @@ impl Vehicle {
             if let Spring::Table(t) = &axle.strut.spring
                 && x > t.x()[t.x().len() - 1]
             {
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     key("payload_kg"),
                     why(format!(
                         "the {name} spring cannot carry it: {load:.0} N a corner lies beyond its table's last force ({} N)",

@@ -24,7 +24,7 @@ pub use load_case::{AppliedLoadCase, LoadCaseSpec, RatingsSpec};
 pub use spec::{AntiRollBarSpec, AxleSpec, GeometrySpec, InertiaSpec, MassSpec, SuspensionKind, TyreSpec, VehicleSpec};
 
 use crate::foundation::characteristic::{Scales, Strut, StrutSpec};
-use crate::foundation::error::{Error, Result, check_positive, check_range};
+use crate::foundation::error::{Error, InFile, Result, check_positive, check_range};
 use full_vehicle::check_full_vehicle;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -113,48 +113,51 @@ impl Vehicle {
         Vehicle::from_spec(path, spec)
     }
 
-    /// Validates a spec; `path` names it in errors.
+    /// Validates a spec read from `path` (named in errors; the files the spec names resolve
+    /// against it).
     pub fn from_spec(path: &Path, spec: VehicleSpec) -> Result<Vehicle> {
-        let f = path;
+        Vehicle::checked(path, spec).in_file(path)
+    }
+
+    /// [`Vehicle::from_spec`] with errors that do not name the file yet.
+    fn checked(path: &Path, spec: VehicleSpec) -> Result<Vehicle> {
         let m = &spec.mass;
-        check_positive(f, "mass.total_kg", m.total_kg)?;
-        check_positive(f, "mass.sprung_kg", m.sprung_kg)?;
-        check_positive(f, "mass.unsprung_front_axle_kg", m.unsprung_front_axle_kg)?;
-        check_positive(f, "mass.unsprung_rear_axle_kg", m.unsprung_rear_axle_kg)?;
+        check_positive("mass.total_kg", m.total_kg)?;
+        check_positive("mass.sprung_kg", m.sprung_kg)?;
+        check_positive("mass.unsprung_front_axle_kg", m.unsprung_front_axle_kg)?;
+        check_positive("mass.unsprung_rear_axle_kg", m.unsprung_rear_axle_kg)?;
         let sum = m.sprung_kg + m.unsprung_front_axle_kg + m.unsprung_rear_axle_kg;
         if (sum - m.total_kg).abs() > 0.01 * m.total_kg {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 "mass.total_kg",
                 format!("{} kg disagrees with sprung + unsprung = {sum} kg by more than 1 %", m.total_kg),
             ));
         }
         let g = &spec.geometry;
-        check_range(f, "geometry.cg_to_front_axle_m", g.cg_to_front_axle_m, 0.05, 10.0)?;
-        check_range(f, "geometry.cg_to_rear_axle_m", g.cg_to_rear_axle_m, 0.05, 10.0)?;
-        check_range(f, "geometry.sprung_cg_height_m", g.sprung_cg_height_m, 0.05, 5.0)?;
-        check_range(f, "geometry.track_front_m", g.track_front_m, 0.3, 5.0)?;
-        check_range(f, "geometry.track_rear_m", g.track_rear_m, 0.3, 5.0)?;
-        check_range(f, "geometry.length_m", g.length_m, 0.5, 30.0)?;
-        check_range(f, "geometry.width_m", g.width_m, 0.3, 5.0)?;
+        check_range("geometry.cg_to_front_axle_m", g.cg_to_front_axle_m, 0.05, 10.0)?;
+        check_range("geometry.cg_to_rear_axle_m", g.cg_to_rear_axle_m, 0.05, 10.0)?;
+        check_range("geometry.sprung_cg_height_m", g.sprung_cg_height_m, 0.05, 5.0)?;
+        check_range("geometry.track_front_m", g.track_front_m, 0.3, 5.0)?;
+        check_range("geometry.track_rear_m", g.track_rear_m, 0.3, 5.0)?;
+        check_range("geometry.length_m", g.length_m, 0.5, 30.0)?;
+        check_range("geometry.width_m", g.width_m, 0.3, 5.0)?;
         let i = &spec.inertia;
-        check_positive(f, "inertia.sprung_roll_kg_m2", i.sprung_roll_kg_m2)?;
-        check_positive(f, "inertia.sprung_pitch_kg_m2", i.sprung_pitch_kg_m2)?;
-        check_positive(f, "inertia.sprung_yaw_kg_m2", i.sprung_yaw_kg_m2)?;
+        check_positive("inertia.sprung_roll_kg_m2", i.sprung_roll_kg_m2)?;
+        check_positive("inertia.sprung_pitch_kg_m2", i.sprung_pitch_kg_m2)?;
+        check_positive("inertia.sprung_yaw_kg_m2", i.sprung_yaw_kg_m2)?;
         if !i.sprung_xz_kg_m2.is_finite() {
-            return Err(Error::input(f, "inertia.sprung_xz_kg_m2", "must be finite"));
+            return Err(Error::invalid("inertia.sprung_xz_kg_m2", "must be finite"));
         }
-        check_positive(f, "inertia.unsprung_roll_front_kg_m2", i.unsprung_roll_front_kg_m2)?;
-        check_positive(f, "inertia.unsprung_roll_rear_kg_m2", i.unsprung_roll_rear_kg_m2)?;
+        check_positive("inertia.unsprung_roll_front_kg_m2", i.unsprung_roll_front_kg_m2)?;
+        check_positive("inertia.unsprung_roll_rear_kg_m2", i.unsprung_roll_rear_kg_m2)?;
         let t = &spec.tyre;
-        check_positive(f, "tyre.vertical_stiffness_n_per_m", t.vertical_stiffness_n_per_m)?;
-        check_range(f, "tyre.vertical_damping_n_s_per_m", t.vertical_damping_n_s_per_m, 0.0, 1e6)?;
-        check_range(f, "tyre.rolling_radius_m", t.rolling_radius_m, 0.1, 2.0)?;
-        check_positive(f, "tyre.spin_inertia_kg_m2", t.spin_inertia_kg_m2)?;
+        check_positive("tyre.vertical_stiffness_n_per_m", t.vertical_stiffness_n_per_m)?;
+        check_range("tyre.vertical_damping_n_s_per_m", t.vertical_damping_n_s_per_m, 0.0, 1e6)?;
+        check_range("tyre.rolling_radius_m", t.rolling_radius_m, 0.1, 2.0)?;
+        check_positive("tyre.spin_inertia_kg_m2", t.spin_inertia_kg_m2)?;
 
         let [sprung_front, sprung_rear] = mass::sprung_axle_shares_kg(&spec);
         let front = build_axle(
-            f,
             "front",
             &spec.front,
             g.track_front_m,
@@ -163,7 +166,6 @@ impl Vehicle {
             i.unsprung_roll_front_kg_m2,
         )?;
         let rear = build_axle(
-            f,
             "rear",
             &spec.rear,
             g.track_rear_m,
@@ -172,7 +174,7 @@ impl Vehicle {
             i.unsprung_roll_rear_kg_m2,
         )?;
         if let Some(fv) = &spec.full_vehicle {
-            check_full_vehicle(f, fv)?;
+            check_full_vehicle(fv)?;
         }
         let vehicle = Vehicle { path: path.to_path_buf(), spec, front, rear, load_case: None };
         vehicle.check_ratings_and_cases()?;
@@ -226,7 +228,6 @@ impl Vehicle {
 }
 
 fn build_axle(
-    f: &Path,
     key: &str,
     spec: &AxleSpec,
     track_m: f64,
@@ -241,22 +242,21 @@ fn build_axle(
         rebound_stop: spec.rebound_stop.clone(),
     };
     let corner_load = 0.5 * sprung_mass_kg * GRAVITY_M_S2;
-    let strut = Strut::from_spec(f, key, &strut_spec, corner_load)?;
+    let strut = Strut::from_spec(key, &strut_spec, corner_load)?;
     let x_static = strut.static_compression_m(corner_load);
     if x_static <= 0.0 {
-        return Err(Error::input(
-            f,
+        return Err(Error::invalid(
             format!("{key}.spring"),
             format!("spring does not carry the static corner load of {corner_load:.0} N in compression"),
         ));
     }
     let antiroll = match &spec.antiroll_bar {
         None => 0.0,
-        Some(bar) => antiroll_stiffness(f, &format!("{key}.antiroll_bar"), bar)?,
+        Some(bar) => antiroll_stiffness(&format!("{key}.antiroll_bar"), bar)?,
     };
     let spring_track_m = match spec.spring_track_m {
         None => track_m,
-        Some(s) => check_range(f, &format!("{key}.spring_track_m"), s, 0.1, track_m)?,
+        Some(s) => check_range(&format!("{key}.spring_track_m"), s, 0.1, track_m)?,
     };
     Ok(Axle {
         kind: spec.suspension,
@@ -271,17 +271,16 @@ fn build_axle(
 }
 
 /// Antiroll bar roll stiffness (N m/rad): given directly, or eq 8, `K = G J / L_b`.
-pub fn antiroll_stiffness(f: &Path, key: &str, bar: &AntiRollBarSpec) -> Result<f64> {
+pub fn antiroll_stiffness(key: &str, bar: &AntiRollBarSpec) -> Result<f64> {
     match (bar.roll_stiffness_n_m_per_rad, bar.shear_modulus_pa, bar.polar_moment_m4, bar.length_m) {
-        (Some(k), None, None, None) => check_range(f, &format!("{key}.roll_stiffness_n_m_per_rad"), k, 0.0, 1e8),
+        (Some(k), None, None, None) => check_range(&format!("{key}.roll_stiffness_n_m_per_rad"), k, 0.0, 1e8),
         (None, Some(g), Some(j), Some(l)) => {
-            let g = check_positive(f, &format!("{key}.shear_modulus_pa"), g)?;
-            let j = check_positive(f, &format!("{key}.polar_moment_m4"), j)?;
-            let l = check_positive(f, &format!("{key}.length_m"), l)?;
+            let g = check_positive(&format!("{key}.shear_modulus_pa"), g)?;
+            let j = check_positive(&format!("{key}.polar_moment_m4"), j)?;
+            let l = check_positive(&format!("{key}.length_m"), l)?;
             Ok(g * j / l)
         }
-        _ => Err(Error::input(
-            f,
+        _ => Err(Error::invalid(
             key,
             "give either roll_stiffness_n_m_per_rad, or all of shear_modulus_pa, polar_moment_m4 and length_m (eq 8)",
         )),

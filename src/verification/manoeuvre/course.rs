@@ -14,7 +14,6 @@ use super::spec::{CourseSpec, ManoeuvreSpec};
 use crate::foundation::error::{Error, Result};
 use crate::foundation::road::{Profile, RoadSpec, RoadSurface};
 use serde::Serialize;
-use std::path::Path as FsPath;
 
 /// The lane edge a cone marks, seen in the direction of travel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -128,9 +127,9 @@ fn lane_change(path: Path, cones: Vec<Cone>, x0: f64, length_m: f64) -> Course {
 const PATH_DX_M: f64 = 0.25;
 
 impl ManoeuvreSpec {
-    /// The course for a vehicle of width `width_m`; errors (naming `file`) when a lane is narrower
-    /// than the vehicle or the road too narrow for the course.
-    pub fn course(&self, file: &FsPath, width_m: f64) -> Result<Course> {
+    /// The course for a vehicle of width `width_m`; errors (at the key, [`Error::Invalid`]) when a
+    /// lane is narrower than the vehicle or the road too narrow for the course.
+    pub fn course(&self, width_m: f64) -> Result<Course> {
         let n = (self.road.length_m / PATH_DX_M) as usize + 1;
         let lateral = |y_m: Vec<f64>| Path::Lateral(LateralPath { x0_m: 0.0, dx_m: PATH_DX_M, y_m });
         match self.course {
@@ -154,11 +153,11 @@ impl ManoeuvreSpec {
                 })
             }
             CourseSpec::Iso3888_2 { entry_x_m: x0 } => {
-                let (cones, y) = self.iso3888_2(file, width_m, x0, n)?;
+                let (cones, y) = self.iso3888_2(width_m, x0, n)?;
                 Ok(lane_change(lateral(y), cones, x0, 61.0))
             }
             CourseSpec::Iso3888_1 { entry_x_m: x0 } => {
-                let (cones, y) = self.iso3888_1(file, width_m, x0, n)?;
+                let (cones, y) = self.iso3888_1(width_m, x0, n)?;
                 Ok(lane_change(lateral(y), cones, x0, 110.0))
             }
         }
@@ -168,15 +167,14 @@ impl ManoeuvreSpec {
     /// 1.1 b + 0.25; 13.5 m gap; 11 m at b + 1, its right edge 1 m left of section 1's left
     /// edge; 12.5 m gap; 12 m exit 3 m wide whose right edge is aligned with section 1's right
     /// edge (ridelab's reading of the layout).
-    fn iso3888_2(&self, file: &FsPath, b: f64, x0: f64, n: usize) -> Result<(Vec<Cone>, Vec<f64>)> {
+    fn iso3888_2(&self, b: f64, x0: f64, n: usize) -> Result<(Vec<Cone>, Vec<f64>)> {
         let w1 = 1.1 * b + 0.25;
         let w3 = b + 1.0;
         let w5 = 3.0;
         let y3 = 0.5 * w1 + 1.0 + 0.5 * w3;
         let y5 = -0.5 * w1 + 0.5 * w5;
         if y3 + 0.5 * w3 + 1.0 > self.road.width_m / 2.0 {
-            return Err(Error::input(
-                file,
+            return Err(Error::invalid(
                 "road.width_m",
                 format!("{} m is too narrow for the avoidance lane", self.road.width_m),
             ));
@@ -196,12 +194,11 @@ impl ManoeuvreSpec {
     /// joins the lane centres by half-cosine transitions that begin 5 m before a section ends and
     /// finish 5 m into the next, using the lanes' slack (within 0.2 m of the lane centre at the
     /// cones) to lower the lateral acceleration asked for.
-    fn iso3888_1(&self, file: &FsPath, b: f64, x0: f64, n: usize) -> Result<(Vec<Cone>, Vec<f64>)> {
+    fn iso3888_1(&self, b: f64, x0: f64, n: usize) -> Result<(Vec<Cone>, Vec<f64>)> {
         let widths = [1.1 * b + 0.25, 1.2 * b + 0.25, 1.3 * b + 0.25];
         for (w, s) in widths.iter().zip([1, 3, 5]) {
             if *w <= b {
-                return Err(Error::input(
-                    file,
+                return Err(Error::invalid(
                     "course",
                     format!("lane of section {s} ({w:.2} m) is not wider than the vehicle ({b:.2} m)"),
                 ));
@@ -209,8 +206,7 @@ impl ManoeuvreSpec {
         }
         let offset = 3.5;
         if offset + widths[1] / 2.0 + 1.0 > self.road.width_m / 2.0 {
-            return Err(Error::input(
-                file,
+            return Err(Error::invalid(
                 "road.width_m",
                 format!("{} m is too narrow for the 3.5 m lane offset", self.road.width_m),
             ));

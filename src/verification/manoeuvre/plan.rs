@@ -9,7 +9,7 @@ use super::driver::SteeringRobot;
 use super::run::RunSetup;
 use super::spec::{AmplitudeSeries, ManoeuvreSpec, RoadSource, SpeedSearch, SteeringSpec};
 use super::test_driver::TestDriver;
-use crate::foundation::error::{Error, Result};
+use crate::foundation::error::{Error, InFile, Result};
 use crate::foundation::road::{Profile, Terrain};
 use crate::foundation::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
@@ -80,8 +80,10 @@ pub struct SteeringAmplitude {
 /// A manoeuvre file, checked, with its plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Manoeuvre {
-    /// The file it was read from (named in errors; SIS files are relative to it).
-    pub file: PathBuf,
+    /// The file it was read from (named in errors; SIS and measured-road files are relative to
+    /// it); `None` for a manoeuvre built in code ([`Manoeuvre::built`]), whose errors name the key
+    /// only.
+    pub file: Option<PathBuf>,
     /// Its contents.
     pub spec: ManoeuvreSpec,
     /// What it asks for.
@@ -99,10 +101,53 @@ impl Manoeuvre {
         Manoeuvre::new(file, ManoeuvreSpec::load(file)?)
     }
 
-    /// Checks and plans `spec`, read from (or standing for) `file`.
+    /// Checks and plans `spec`, read from `file` (named in errors; the SIS and road files it
+    /// names are resolved against its folder).
     pub fn new(file: &Path, spec: ManoeuvreSpec) -> Result<Manoeuvre> {
-        spec.validate(file)?;
-        let relative = |sis: &Path| file.parent().map_or_else(|| sis.to_path_buf(), |d| d.join(sis));
+        Manoeuvre::plan(Some(file), spec).in_file(file)
+    }
+
+    /// Checks and plans `spec`, built in code rather than read from a file (the straight ride):
+    /// an error names the key only, and a file it names is taken as given.
+    pub fn built(spec: ManoeuvreSpec) -> Result<Manoeuvre> {
+        Manoeuvre::plan(None, spec)
+    }
+
+    /// `spec` (another realisation of this manoeuvre) checked and planned as coming from the same
+    /// file as this one.
+    pub fn with_spec(&self, spec: ManoeuvreSpec) -> Result<Manoeuvre> {
+        match &self.file {
+            Some(f) => Manoeuvre::new(f, spec),
+            None => Manoeuvre::built(spec),
+        }
+    }
+
+    /// The error `key: reason` about this manoeuvre, naming its file when it has one.
+    pub fn error(&self, key: impl std::fmt::Display, reason: impl std::fmt::Display) -> Error {
+        self.located(Error::invalid(key, reason))
+    }
+
+    /// `e` with this manoeuvre's file as the origin of an [`Error::Invalid`] (none for one built
+    /// in code).
+    pub fn located(&self, e: Error) -> Error {
+        match &self.file {
+            Some(f) => e.in_file(f),
+            None => e,
+        }
+    }
+
+    /// The file as shown in reports; the name of a manoeuvre built in code.
+    pub fn label(&self) -> String {
+        self.file.as_ref().map_or_else(|| self.spec.name.clone(), |f| f.display().to_string())
+    }
+
+    /// The plan of `spec` read from `file` (`None`: built in code); errors without the file.
+    fn plan(file: Option<&Path>, spec: ManoeuvreSpec) -> Result<Manoeuvre> {
+        spec.validate()?;
+        let relative = |sis: &Path| match file.and_then(Path::parent) {
+            Some(d) => d.join(sis),
+            None => sis.to_path_buf(),
+        };
         let series = match &spec.steering {
             Some(SteeringSpec::SineWithDwell { amplitude, series: Some(series), .. }) => {
                 let sis = amplitude.sis_file.as_deref().expect("validate: a series has its sis_file");
@@ -119,9 +164,9 @@ impl Manoeuvre {
                 Plan::Search { search: search.clone(), goal }
             }
             (None, Some((series, sis_file, cap_deg))) => {
-                Plan::Series { target_kmh: target_kmh(file, &spec)?, series, sis_file, cap_deg }
+                Plan::Series { target_kmh: target_kmh(&spec)?, series, sis_file, cap_deg }
             }
-            (None, None) => Plan::Single { target_kmh: target_kmh(file, &spec)? },
+            (None, None) => Plan::Single { target_kmh: target_kmh(&spec)? },
         };
         let amplitude = match (&spec.steering, &plan) {
             (_, Plan::Series { .. }) => None,
@@ -137,8 +182,7 @@ impl Manoeuvre {
                     (Some(d), None, None) => AmplitudeSource::Degrees(d),
                     (None, Some(k), Some(sis)) => AmplitudeSource::SisMultiple { multiple: k, sis_file: relative(sis) },
                     _ => {
-                        return Err(Error::input(
-                            file,
+                        return Err(Error::invalid(
                             "steering.amplitude",
                             "give either `deg`, or `sis_multiple` with `sis_file`",
                         ));
@@ -149,10 +193,10 @@ impl Manoeuvre {
             _ => None,
         };
         let measured_road = match &spec.road.source {
-            Some(RoadSource::Csv(csv)) => Some(Arc::new(measured_profile(file, &relative(csv), spec.road.length_m)?)),
+            Some(RoadSource::Csv(csv)) => Some(Arc::new(measured_profile(&relative(csv), spec.road.length_m)?)),
             None => None,
         };
-        Ok(Manoeuvre { file: file.to_path_buf(), spec, plan, amplitude, measured_road })
+        Ok(Manoeuvre { file: file.map(Path::to_path_buf), spec, plan, amplitude, measured_road })
     }
 
     /// The road for a vehicle of mean track `track_m`: the file's profile (synthesised, or the
@@ -173,7 +217,11 @@ impl Manoeuvre {
 
     /// The file's stem (`iso3888-1`): the root of its recording's entity tree.
     pub fn stem(&self) -> String {
-        self.file.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into())
+        self.file
+            .as_deref()
+            .and_then(Path::file_stem)
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "run".into())
     }
 
     /// The open-loop steering robot for a handwheel amplitude `amplitude_rad` (signed; unused by
@@ -205,13 +253,13 @@ impl Manoeuvre {
     }
 }
 
-/// The measured profile `csv` of manoeuvre `file`'s `road.source`: a two-track CSV
-/// (`Profile::read_csv`) at least `length_m` long.
-fn measured_profile(file: &Path, csv: &Path, length_m: f64) -> Result<Profile> {
+/// The measured profile `csv` of a manoeuvre's `road.source`: a two-track CSV
+/// (`Profile::read_csv`, whose errors name it) at least `length_m` long (an error at the
+/// manoeuvre's key otherwise).
+fn measured_profile(csv: &Path, length_m: f64) -> Result<Profile> {
     let p = Profile::read_csv(csv)?;
     if p.length_m() < length_m {
-        return Err(Error::input(
-            file,
+        return Err(Error::invalid(
             "road.source.csv",
             format!("{} is {} m long, shorter than road.length_m = {length_m} m", csv.display(), p.length_m()),
         ));
@@ -220,6 +268,6 @@ fn measured_profile(file: &Path, csv: &Path, length_m: f64) -> Result<Profile> {
 }
 
 /// The target speed of a file without a search.
-fn target_kmh(file: &Path, spec: &ManoeuvreSpec) -> Result<f64> {
-    spec.speed.target_kmh.ok_or_else(|| Error::input(file, "speed.target_kmh", "missing (needed for one run)"))
+fn target_kmh(spec: &ManoeuvreSpec) -> Result<f64> {
+    spec.speed.target_kmh.ok_or_else(|| Error::invalid("speed.target_kmh", "missing (needed for one run)"))
 }

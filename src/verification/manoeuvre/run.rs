@@ -130,7 +130,7 @@ pub fn closed_loop(m: &Manoeuvre, setup: &RunSetup, vehicle: &FullVehicle) -> Re
 /// ride of `verification::procedure::ride` on a synthesised two-track profile); the course is
 /// still the file's.
 pub fn closed_loop_on(m: &Manoeuvre, setup: &RunSetup, vehicle: &FullVehicle, road: Arc<dyn Terrain>) -> Result<Run> {
-    let course = m.spec.course(&m.file, vehicle.spec.geometry.width_m)?;
+    let course = m.spec.course(vehicle.spec.geometry.width_m).map_err(|e| m.located(e))?;
     let [x_start, y_start] = course.start_m;
     let start = StartPose { x_m: x_start, y_m: y_start, yaw_rad: 0.0, speed_m_s: setup.target_kmh / 3.6 };
     let options = SimOptions::default();

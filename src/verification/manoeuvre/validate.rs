@@ -1,24 +1,25 @@
-//! Range and consistency checks of a manoeuvre file, each error one `file: key: reason` line.
+//! Range and consistency checks of a manoeuvre file, each error a `key: reason` that the loader
+//! makes one `file: key: reason` line.
 //! A file that passes them can be turned into its [`super::Plan`] without further checks.
 
 use super::spec::{
     Amplitude, AmplitudeSeries, CourseSpec, KMH_PER_MPH, MAX_SERIES_RUNS, ManoeuvreSpec, SpeedSearch, SteeringSpec,
 };
-use crate::foundation::error::{Error, Result, check_positive, check_range};
+use crate::foundation::error::{Error, InFile, Result, check_positive, check_range};
 use std::path::Path as FsPath;
 
 impl ManoeuvreSpec {
     /// Reads and checks a manoeuvre file.
     pub fn load(path: &FsPath) -> Result<ManoeuvreSpec> {
         let m: ManoeuvreSpec = crate::foundation::io::read_toml(path)?;
-        m.validate(path)?;
+        m.validate().in_file(path)?;
         Ok(m)
     }
 
-    /// Checks the values; `f` names the file in errors.
-    pub fn validate(&self, f: &FsPath) -> Result<()> {
-        self.validate_road(f)?;
-        self.validate_speed(f)?;
+    /// Checks the values; an error names the key ([`Error::Invalid`]: the loader names the file).
+    pub fn validate(&self) -> Result<()> {
+        self.validate_road()?;
+        self.validate_speed()?;
         let d = &self.driver;
         for (key, v, lo, hi) in [
             ("driver.min_look_ahead_m", d.min_look_ahead_m, 0.1, 100.0),
@@ -28,91 +29,89 @@ impl ManoeuvreSpec {
             ("driver.speed_kp_per_m_s", d.speed_kp_per_m_s, 0.0, 100.0),
             ("driver.speed_ki_per_m", d.speed_ki_per_m, 0.0, 100.0),
         ] {
-            check_range(f, key, v, lo, hi)?;
+            check_range(key, v, lo, hi)?;
         }
         if let Some(max) = self.criteria.max_roll_deg {
-            check_range(f, "criteria.max_roll_deg", max, 0.0, 180.0)?;
+            check_range("criteria.max_roll_deg", max, 0.0, 180.0)?;
         }
-        check_range(f, "max_time_s", self.max_time_s, 0.1, 3600.0)?;
-        self.validate_course(f)?;
-        self.validate_ramp(f)?;
-        self.validate_criteria(f)?;
+        check_range("max_time_s", self.max_time_s, 0.1, 3600.0)?;
+        self.validate_course()?;
+        self.validate_ramp()?;
+        self.validate_criteria()?;
         if let Some(steering) = &self.steering {
-            validate_steering(f, steering, self.max_time_s)?;
+            validate_steering(steering, self.max_time_s)?;
         }
         if let Some(SteeringSpec::SineWithDwell { amplitude, series: Some(series), .. }) = &self.steering {
-            validate_series(f, amplitude, series)?;
+            validate_series(amplitude, series)?;
         }
         Ok(())
     }
 
     /// The road: length, width, spacing, rough section within it, disturbances.
-    fn validate_road(&self, f: &FsPath) -> Result<()> {
-        check_range(f, "road.length_m", self.road.length_m, 20.0, 20_000.0)?;
-        check_range(f, "road.width_m", self.road.width_m, 3.0, 1000.0)?;
-        check_range(f, "road.dx_m", self.road.dx_m, 0.005, 1.0)?;
+    fn validate_road(&self) -> Result<()> {
+        check_range("road.length_m", self.road.length_m, 20.0, 20_000.0)?;
+        check_range("road.width_m", self.road.width_m, 3.0, 1000.0)?;
+        check_range("road.dx_m", self.road.dx_m, 0.005, 1.0)?;
         if self.road.source.is_some() && self.road.rough.is_some() {
-            return Err(Error::input(f, "road.rough", "a measured road (road.source) has its own roughness: give one"));
+            return Err(Error::invalid("road.rough", "a measured road (road.source) has its own roughness: give one"));
         }
         if let Some(r) = &self.road.rough {
-            r.spectrum.validate(f, "road.rough.spectrum")?;
+            r.spectrum.validate("road.rough.spectrum")?;
             if !(r.from_m >= 0.0 && r.to_m > r.from_m && r.to_m <= self.road.length_m) {
-                return Err(Error::input(f, "road.rough", "needs 0 <= from_m < to_m <= road.length_m"));
+                return Err(Error::invalid("road.rough", "needs 0 <= from_m < to_m <= road.length_m"));
             }
         }
         for (i, d) in self.road.disturbances.iter().enumerate() {
-            d.validate(f, &format!("road.disturbances[{i}]"), self.road.length_m, self.road.dx_m)?;
+            d.validate(&format!("road.disturbances[{i}]"), self.road.length_m, self.road.dx_m)?;
         }
         Ok(())
     }
 
     /// The speed programme: either one target speed or an entry-speed search; the stop and the
     /// coasting point on the road.
-    fn validate_speed(&self, f: &FsPath) -> Result<()> {
+    fn validate_speed(&self) -> Result<()> {
         for (key, x) in
             [("speed.stop_after_m", self.speed.stop_after_m), ("speed.coast_from_m", self.speed.coast_from_m)]
         {
             if let Some(x) = x {
-                check_range(f, key, x, 0.0, self.road.length_m)?;
+                check_range(key, x, 0.0, self.road.length_m)?;
             }
         }
         if let Some(a) = self.speed.stop_decel_m_s2 {
             if self.speed.stop_after_m.is_none() {
-                return Err(Error::input(f, "speed.stop_decel_m_s2", "needs `stop_after_m`: there is no stop"));
+                return Err(Error::invalid("speed.stop_decel_m_s2", "needs `stop_after_m`: there is no stop"));
             }
             if !(a.is_finite() && a > 0.0 && a <= 15.0) {
-                return Err(Error::input(f, "speed.stop_decel_m_s2", format!("must lie in (0, 15] m/s^2, got {a}")));
+                return Err(Error::invalid("speed.stop_decel_m_s2", format!("must lie in (0, 15] m/s^2, got {a}")));
             }
         }
         match (self.speed.target_kmh, &self.speed.search) {
-            (Some(v), None) => check_range(f, "speed.target_kmh", v, 1.0, 250.0).map(|_| ()),
-            (None, Some(search)) => self.validate_search(f, search),
-            (Some(_), Some(_)) => Err(Error::input(
-                f,
+            (Some(v), None) => check_range("speed.target_kmh", v, 1.0, 250.0).map(|_| ()),
+            (None, Some(search)) => self.validate_search(search),
+            (Some(_), Some(_)) => Err(Error::invalid(
                 "speed.target_kmh",
                 "give either `target_kmh` or `search` (the search sets the entry speed), not both",
             )),
-            (None, None) => Err(Error::input(f, "speed.target_kmh", "missing (or give an entry-speed `search`)")),
+            (None, None) => Err(Error::invalid("speed.target_kmh", "missing (or give an entry-speed `search`)")),
         }
     }
 
     /// The course's own dimensions, and that the road holds it.
-    fn validate_course(&self, f: &FsPath) -> Result<()> {
+    fn validate_course(&self) -> Result<()> {
         match self.course {
             CourseSpec::Iso3888_1 { entry_x_m } => {
-                check_range(f, "course.entry_x_m", entry_x_m, 10.0, self.road.length_m - 130.0)?;
+                check_range("course.entry_x_m", entry_x_m, 10.0, self.road.length_m - 130.0)?;
             }
             CourseSpec::Iso3888_2 { entry_x_m } => {
-                check_range(f, "course.entry_x_m", entry_x_m, 10.0, self.road.length_m - 70.0)?;
+                check_range("course.entry_x_m", entry_x_m, 10.0, self.road.length_m - 70.0)?;
             }
             CourseSpec::Straight => {}
             CourseSpec::ConstantRadius { radius_m } => {
-                check_range(f, "course.radius_m", radius_m, 10.0, 1000.0)?;
+                check_range("course.radius_m", radius_m, 10.0, 1000.0)?;
                 let need = 2.0 * radius_m + 20.0;
                 for (key, v) in [("road.length_m", self.road.length_m), ("road.width_m", self.road.width_m)] {
                     if v < need {
-                        return Err(Error::input(
-                            f,
+                        return Err(Error::invalid(
                             key,
                             format!("{v} m cannot hold the {radius_m} m circle with 10 m to spare (need {need} m)"),
                         ));
@@ -124,17 +123,17 @@ impl ManoeuvreSpec {
     }
 
     /// The speed ramp (ISO 4138): a rate and a top, only with a target speed.
-    fn validate_ramp(&self, f: &FsPath) -> Result<()> {
+    fn validate_ramp(&self) -> Result<()> {
         if let Some(rate) = self.speed.ramp_kmh_per_s {
-            check_range(f, "speed.ramp_kmh_per_s", rate, 0.0, 36.0)?;
+            check_range("speed.ramp_kmh_per_s", rate, 0.0, 36.0)?;
             if self.speed.search.is_some() {
-                return Err(Error::input(f, "speed.ramp_kmh_per_s", "a ramp needs `target_kmh`, not a `search`"));
+                return Err(Error::invalid("speed.ramp_kmh_per_s", "a ramp needs `target_kmh`, not a `search`"));
             }
         }
         if let Some(top) = self.speed.ramp_to_kmh {
-            check_range(f, "speed.ramp_to_kmh", top, self.speed.target_kmh.unwrap_or(1.0), 250.0)?;
+            check_range("speed.ramp_to_kmh", top, self.speed.target_kmh.unwrap_or(1.0), 250.0)?;
             if self.speed.ramp_kmh_per_s.is_none() {
-                return Err(Error::input(f, "speed.ramp_to_kmh", "needs `ramp_kmh_per_s`"));
+                return Err(Error::invalid("speed.ramp_to_kmh", "needs `ramp_kmh_per_s`"));
             }
         }
         Ok(())
@@ -142,7 +141,7 @@ impl ManoeuvreSpec {
 
     /// Criteria that only some manoeuvres can measure: ISO 4138 gradients on a circle, ISO 7401
     /// times on a step steer, the required entry speed of a search.
-    fn validate_criteria(&self, f: &FsPath) -> Result<()> {
+    fn validate_criteria(&self) -> Result<()> {
         let is_circle = matches!(self.course, CourseSpec::ConstantRadius { .. });
         for (key, limit) in [
             ("min_understeer_gradient_deg_per_g", self.criteria.min_understeer_gradient_deg_per_g),
@@ -151,13 +150,9 @@ impl ManoeuvreSpec {
         ] {
             if let Some(limit) = limit {
                 let key = format!("criteria.{key}");
-                check_range(f, &key, limit, -100.0, 100.0)?;
+                check_range(&key, limit, -100.0, 100.0)?;
                 if !is_circle {
-                    return Err(Error::input(
-                        f,
-                        key,
-                        "an ISO 4138 criterion needs `course.type = \"constant_radius\"`",
-                    ));
+                    return Err(Error::invalid(key, "an ISO 4138 criterion needs `course.type = \"constant_radius\"`"));
                 }
             }
         }
@@ -165,9 +160,9 @@ impl ManoeuvreSpec {
         for (key, limit) in self.criteria.step_response_limits() {
             if let Some(limit) = limit {
                 let key = format!("criteria.{key}");
-                check_range(f, &key, limit, 0.0, 100.0)?;
+                check_range(&key, limit, 0.0, 100.0)?;
                 if !is_step {
-                    return Err(Error::input(f, key, "an ISO 7401 criterion needs `steering.type = \"step\"`"));
+                    return Err(Error::invalid(key, "an ISO 7401 criterion needs `steering.type = \"step\"`"));
                 }
             }
         }
@@ -175,10 +170,10 @@ impl ManoeuvreSpec {
             let key = "criteria.min_passing_entry_kmh";
             let lane_change = matches!(self.course, CourseSpec::Iso3888_1 { .. } | CourseSpec::Iso3888_2 { .. });
             let Some(search) = self.speed.search.as_ref().filter(|_| lane_change) else {
-                return Err(Error::input(f, key, "needs a lane change's entry-speed search (`speed.search`)"));
+                return Err(Error::invalid(key, "needs a lane change's entry-speed search (`speed.search`)"));
             };
             let top = search.speeds().last().map_or(250.0, |s| s.entry_kmh);
-            check_range(f, key, min, 1.0, top)?;
+            check_range(key, min, 1.0, top)?;
         }
         Ok(())
     }
@@ -187,31 +182,29 @@ impl ManoeuvreSpec {
     /// `to_kmh >= from_kmh`) or the list (`speeds_mph`: not empty, strictly ascending); speeds
     /// within 1..250 km/h, at most [`MAX_SERIES_RUNS`] runs; an ISO 3888 course or a fishhook,
     /// no amplitude series besides.
-    fn validate_search(&self, f: &FsPath, search: &SpeedSearch) -> Result<()> {
+    fn validate_search(&self, search: &SpeedSearch) -> Result<()> {
         let key = "speed.search";
         let stepped = [search.from_kmh, search.step_kmh, search.to_kmh];
         match (&search.speeds_mph, stepped) {
             (Some(_), s) if s.iter().any(Option::is_some) => {
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     key,
                     "give either `speeds_mph` or `from_kmh`, `step_kmh`, `to_kmh`, not both",
                 ));
             }
-            (Some(list), _) => validate_speed_list(f, &format!("{key}.speeds_mph"), list)?,
+            (Some(list), _) => validate_speed_list(&format!("{key}.speeds_mph"), list)?,
             (None, [Some(from), Some(step), Some(to)]) => {
-                check_range(f, &format!("{key}.from_kmh"), from, 1.0, 250.0)?;
-                check_range(f, &format!("{key}.to_kmh"), to, 1.0, 250.0)?;
-                check_positive(f, &format!("{key}.step_kmh"), step)?;
+                check_range(&format!("{key}.from_kmh"), from, 1.0, 250.0)?;
+                check_range(&format!("{key}.to_kmh"), to, 1.0, 250.0)?;
+                check_positive(&format!("{key}.step_kmh"), step)?;
                 if to < from {
-                    return Err(Error::input(
-                        f,
+                    return Err(Error::invalid(
                         format!("{key}.to_kmh"),
                         format!("must be >= from_kmh ({from}), got {to}"),
                     ));
                 }
                 if (to - from) / step >= MAX_SERIES_RUNS as f64 {
-                    return Err(Error::input(f, key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
+                    return Err(Error::invalid(key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
                 }
             }
             (None, s) => {
@@ -220,8 +213,7 @@ impl ManoeuvreSpec {
                     .zip(s)
                     .find(|(_, v)| v.is_none())
                     .map_or("from_kmh", |(k, _)| *k);
-                return Err(Error::input(
-                    f,
+                return Err(Error::invalid(
                     format!("{key}.{missing}"),
                     "missing: give `from_kmh`, `step_kmh` and `to_kmh`, or a list `speeds_mph`",
                 ));
@@ -230,14 +222,13 @@ impl ManoeuvreSpec {
         let lane_change = matches!(self.course, CourseSpec::Iso3888_1 { .. } | CourseSpec::Iso3888_2 { .. });
         let fishhook = matches!(self.steering, Some(SteeringSpec::Fishhook { .. }));
         if !lane_change && !fishhook {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 key,
                 "a speed search needs `course.type = \"iso3888_1\"` or `\"iso3888_2\"`, or `steering.type = \"fishhook\"`",
             ));
         }
         if self.series().is_some() {
-            return Err(Error::input(f, key, "one series per file: not with `steering.series`"));
+            return Err(Error::invalid(key, "one series per file: not with `steering.series`"));
         }
         Ok(())
     }
@@ -253,19 +244,18 @@ impl ManoeuvreSpec {
 
 /// Checks a list of entry speeds (mph) under `key`: not empty, each finite and within
 /// 1..250 km/h, strictly ascending, at most [`MAX_SERIES_RUNS`].
-fn validate_speed_list(f: &FsPath, key: &str, mph: &[f64]) -> Result<()> {
+fn validate_speed_list(key: &str, mph: &[f64]) -> Result<()> {
     if mph.is_empty() {
-        return Err(Error::input(f, key, "no speeds: give at least one entry speed"));
+        return Err(Error::invalid(key, "no speeds: give at least one entry speed"));
     }
     if mph.len() > MAX_SERIES_RUNS {
-        return Err(Error::input(f, key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
+        return Err(Error::invalid(key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
     }
     let (lo, hi) = (1.0 / KMH_PER_MPH, 250.0 / KMH_PER_MPH);
     for (i, &v) in mph.iter().enumerate() {
-        check_range(f, &format!("{key}[{i}]"), v, (lo * 1e4).ceil() / 1e4, (hi * 1e4).floor() / 1e4)?;
+        check_range(&format!("{key}[{i}]"), v, (lo * 1e4).ceil() / 1e4, (hi * 1e4).floor() / 1e4)?;
         if i > 0 && v <= mph[i - 1] {
-            return Err(Error::input(
-                f,
+            return Err(Error::invalid(
                 format!("{key}[{i}]"),
                 format!("speeds must be strictly ascending: {v} follows {}", mph[i - 1]),
             ));
@@ -277,38 +267,35 @@ fn validate_speed_list(f: &FsPath, key: &str, mph: &[f64]) -> Result<()> {
 /// Checks an FMVSS 126 amplitude series: positive multiples, ascending, at most
 /// [`MAX_SERIES_RUNS`] runs, the amplitude given only by its SIS file (and cap), each direction
 /// once.
-fn validate_series(f: &FsPath, amplitude: &Amplitude, series: &AmplitudeSeries) -> Result<()> {
+fn validate_series(amplitude: &Amplitude, series: &AmplitudeSeries) -> Result<()> {
     let key = "steering.series";
-    check_positive(f, &format!("{key}.from_sis_multiple"), series.from_sis_multiple)?;
-    check_positive(f, &format!("{key}.step_sis_multiple"), series.step_sis_multiple)?;
-    check_positive(f, &format!("{key}.to_sis_multiple"), series.to_sis_multiple)?;
-    check_range(f, &format!("{key}.min_last_deg"), series.min_last_deg, 0.0, 3600.0)?;
+    check_positive(&format!("{key}.from_sis_multiple"), series.from_sis_multiple)?;
+    check_positive(&format!("{key}.step_sis_multiple"), series.step_sis_multiple)?;
+    check_positive(&format!("{key}.to_sis_multiple"), series.to_sis_multiple)?;
+    check_range(&format!("{key}.min_last_deg"), series.min_last_deg, 0.0, 3600.0)?;
     if series.to_sis_multiple < series.from_sis_multiple {
-        return Err(Error::input(
-            f,
+        return Err(Error::invalid(
             format!("{key}.to_sis_multiple"),
             format!("must be >= from_sis_multiple ({}), got {}", series.from_sis_multiple, series.to_sis_multiple),
         ));
     }
     let n = (series.to_sis_multiple - series.from_sis_multiple) / series.step_sis_multiple;
     if n > MAX_SERIES_RUNS as f64 {
-        return Err(Error::input(f, key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
+        return Err(Error::invalid(key, format!("asks for more than {MAX_SERIES_RUNS} runs")));
     }
     if amplitude.deg.is_some() || amplitude.sis_multiple.is_some() || amplitude.sis_file.is_none() {
-        return Err(Error::input(
-            f,
+        return Err(Error::invalid(
             "steering.amplitude",
             "with a series give only `sis_file` (and `max_deg`): the series sets the multiples",
         ));
     }
     if let Some(cap) = amplitude.max_deg {
-        check_positive(f, "steering.amplitude.max_deg", cap)?;
+        check_positive("steering.amplitude.max_deg", cap)?;
     }
     let d = &series.directions;
     let each_once = d.iter().enumerate().all(|(i, x)| !d[..i].contains(x));
     if d.is_empty() || !each_once {
-        return Err(Error::input(
-            f,
+        return Err(Error::invalid(
             format!("{key}.directions"),
             "give \"left\", \"right\" or both, each once (FMVSS 126 S7.9 runs both)",
         ));
@@ -321,9 +308,9 @@ pub const MAX_HANDWHEEL_DEG: f64 = 1080.0;
 
 /// Checks an open-loop steering input: its start within the run, rates, frequency and dwell of
 /// the standards' order, the amplitude in degrees or as a multiple of delta_0.3g within reach.
-fn validate_steering(f: &FsPath, steering: &SteeringSpec, max_time_s: f64) -> Result<()> {
-    let start = |start_s: f64| check_range(f, "steering.start_s", start_s, 0.0, max_time_s).map(|_| ());
-    let rate = |rate: f64| check_range(f, "steering.rate_deg_s", rate, 0.1, 3600.0).map(|_| ());
+fn validate_steering(steering: &SteeringSpec, max_time_s: f64) -> Result<()> {
+    let start = |start_s: f64| check_range("steering.start_s", start_s, 0.0, max_time_s).map(|_| ());
+    let rate = |rate: f64| check_range("steering.rate_deg_s", rate, 0.1, 3600.0).map(|_| ());
     match *steering {
         SteeringSpec::Ramp { start_s, rate_deg_s } => {
             start(start_s)?;
@@ -332,22 +319,22 @@ fn validate_steering(f: &FsPath, steering: &SteeringSpec, max_time_s: f64) -> Re
         SteeringSpec::Step { start_s, ref amplitude, rate_deg_s } => {
             start(start_s)?;
             rate(rate_deg_s)?;
-            validate_amplitude(f, amplitude)?;
+            validate_amplitude(amplitude)?;
         }
         SteeringSpec::SineWithDwell { start_s, ref amplitude, frequency_hz, dwell_s, ref series } => {
             start(start_s)?;
-            check_range(f, "steering.frequency_hz", frequency_hz, 0.05, 5.0)?;
-            check_range(f, "steering.dwell_s", dwell_s, 0.0, 10.0)?;
+            check_range("steering.frequency_hz", frequency_hz, 0.05, 5.0)?;
+            check_range("steering.dwell_s", dwell_s, 0.0, 10.0)?;
             if series.is_none() {
-                validate_amplitude(f, amplitude)?;
+                validate_amplitude(amplitude)?;
             }
         }
         SteeringSpec::Fishhook { start_s, ref amplitude, rate_deg_s, dwell_roll_rate_deg_s, hold_s } => {
             start(start_s)?;
             rate(rate_deg_s)?;
-            check_range(f, "steering.dwell_roll_rate_deg_s", dwell_roll_rate_deg_s, 0.01, 100.0)?;
-            check_range(f, "steering.hold_s", hold_s, 0.0, 10.0)?;
-            validate_amplitude(f, amplitude)?;
+            check_range("steering.dwell_roll_rate_deg_s", dwell_roll_rate_deg_s, 0.01, 100.0)?;
+            check_range("steering.hold_s", hold_s, 0.0, 10.0)?;
+            validate_amplitude(amplitude)?;
         }
     }
     Ok(())
@@ -355,15 +342,15 @@ fn validate_steering(f: &FsPath, steering: &SteeringSpec, max_time_s: f64) -> Re
 
 /// An amplitude in degrees (up to [`MAX_HANDWHEEL_DEG`] either way) or as a multiple of
 /// delta_0.3g (up to 20), capped by a positive `max_deg`.
-fn validate_amplitude(f: &FsPath, a: &Amplitude) -> Result<()> {
+fn validate_amplitude(a: &Amplitude) -> Result<()> {
     if let Some(deg) = a.deg {
-        check_range(f, "steering.amplitude.deg", deg, -MAX_HANDWHEEL_DEG, MAX_HANDWHEEL_DEG)?;
+        check_range("steering.amplitude.deg", deg, -MAX_HANDWHEEL_DEG, MAX_HANDWHEEL_DEG)?;
     }
     if let Some(k) = a.sis_multiple {
-        check_range(f, "steering.amplitude.sis_multiple", k, -20.0, 20.0)?;
+        check_range("steering.amplitude.sis_multiple", k, -20.0, 20.0)?;
     }
     if let Some(cap) = a.max_deg {
-        check_range(f, "steering.amplitude.max_deg", cap, 1e-3, MAX_HANDWHEEL_DEG)?;
+        check_range("steering.amplitude.max_deg", cap, 1e-3, MAX_HANDWHEEL_DEG)?;
     }
     Ok(())
 }

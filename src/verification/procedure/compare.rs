@@ -112,7 +112,7 @@ pub fn compare(
                     if let Some(r) = &mut spec.road.rough {
                         r.seed = seed;
                     }
-                    let other = Manoeuvre::new(&m.file, spec)?;
+                    let other = m.with_spec(spec)?;
                     let d = RunResult::judge(&other, vehicle, run_single(&other, vehicle)?).metrics;
                     let o = RunResult::judge(&other, &optimised, run_single(&other, &optimised)?).metrics;
                     Ok((d, o))
@@ -142,7 +142,7 @@ fn compare_search(m: Manoeuvre, vehicle: &FullVehicle, optimised: &FullVehicle) 
     let ((d, mut d_runs), (o, mut o_runs)) = (d?, o?);
     let k = d_runs.len().min(o_runs.len());
     let Some(shown) = d.runs.get(k.wrapping_sub(1)).map(|r| r.speed) else {
-        return Err(Error::input(&m.file, "speed.search", "no speeds to compare"));
+        return Err(m.error("speed.search", "no speeds to compare"));
     };
     let (default, opt) = (d_runs.swap_remove(k - 1), o_runs.swap_remove(k - 1));
     let realisations = vec![(default.metrics.clone(), opt.metrics.clone())];

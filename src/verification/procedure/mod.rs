@@ -20,7 +20,7 @@ pub use search::{
 };
 pub use series::{SeriesOutcome, SeriesPlan, SeriesResult, SeriesRun, run_series, series_plan};
 
-use crate::foundation::error::{Error, Result};
+use crate::foundation::error::Result;
 use crate::foundation::vehicle::Vehicle;
 use crate::verification::full_vehicle::FullVehicle;
 use crate::verification::manoeuvre::driver::SteeringRobot;
@@ -132,15 +132,13 @@ pub fn single_setup(m: &Manoeuvre, vehicle: &FullVehicle) -> Result<RunSetup> {
     let target_kmh = match m.plan {
         Plan::Single { target_kmh } => target_kmh,
         Plan::Series { .. } => {
-            return Err(Error::input(
-                &m.file,
+            return Err(m.error(
                 "steering.series",
                 "an amplitude series is one run per amplitude: it runs with `ridelab run` or `ridelab check`",
             ));
         }
         Plan::Search { .. } => {
-            return Err(Error::input(
-                &m.file,
+            return Err(m.error(
                 "speed.search",
                 "a speed search is one run per speed: it runs with `ridelab run` or `ridelab check`",
             ));

@@ -22,7 +22,6 @@ use crate::verification::manoeuvre::{
     closed_loop_on,
 };
 use crate::verification::metrics::body_point_accel_m_s2;
-use std::path::Path;
 use std::sync::Arc;
 
 /// Distance of the profile's start ahead of the front axle at the start (m).
@@ -150,7 +149,7 @@ fn ride_manoeuvre(length_m: f64, dx_m: f64, speed_m_s: f64, duration_s: f64) -> 
         steering: None,
         criteria: Criteria::default(),
     };
-    Manoeuvre::new(Path::new("<straight ride>"), spec)
+    Manoeuvre::built(spec)
 }
 
 /// A ride road built once for many rides: the surface of a [`RoadSpec`]'s profile behind the
@@ -168,7 +167,7 @@ pub struct RideRoad {
 impl RideRoad {
     /// The ride road of `road` for `vehicle`.
     pub fn new(vehicle: &Vehicle, road: &RoadSpec) -> Result<RideRoad> {
-        road.validate(Path::new("<straight ride>"), "road")?;
+        road.validate("road")?;
         let a = vehicle.spec.geometry.cg_to_front_axle_m;
         let offset_m = START_X_M + a + LEAD_M;
         let surface: Arc<dyn Terrain> = Arc::new(ride_surface(road, offset_m, vehicle.mean_track_m()));
@@ -202,10 +201,8 @@ pub fn straight_ride_on(
     duration_s: f64,
     transient_s: f64,
 ) -> Result<RideRecord> {
-    let origin = Path::new("<straight ride>");
     if !(transient_s >= 0.0 && transient_s < duration_s) {
-        return Err(Error::input(
-            origin,
+        return Err(Error::invalid(
             "transient_s",
             format!("must lie in [0, duration_s = {duration_s}), got {transient_s}"),
         ));
@@ -213,14 +210,13 @@ pub fn straight_ride_on(
     let v = vehicle.with_vehicle(design.apply(vehicle))?;
     let g = &v.spec.geometry;
     if g.cg_to_front_axle_m != road.cg_to_front_axle_m {
-        return Err(Error::input(origin, "road", "was built for a vehicle of another CoG position"));
+        return Err(Error::invalid("road", "was built for a vehicle of another CoG position"));
     }
     let offset = road.offset_m;
     let length = offset + road.spec.length_m;
     let needed = START_X_M + g.cg_to_front_axle_m + 1.05 * speed_m_s * duration_s + 2.0;
     if needed > length {
-        return Err(Error::input(
-            origin,
+        return Err(Error::invalid(
             "road.length_m",
             format!(
                 "{} m of profile is too short for {duration_s} s at {speed_m_s} m/s behind a {LEAD_M} m lead (need {:.0} m)",

@@ -4,7 +4,7 @@
 //! speed that tips the vehicle up (both wheels of one side lifted 2 in or more), or none.
 
 use super::series::not_run;
-use crate::foundation::error::{Error, Result};
+use crate::foundation::error::Result;
 use crate::verification::full_vehicle::FullVehicle;
 use crate::verification::manoeuvre::{Ending, Manoeuvre, Plan, Run, RunSetup, SearchGoal, SearchSpeed, closed_loop};
 use crate::verification::metrics::{ConeHit, Metrics, Verdict};
@@ -20,7 +20,7 @@ pub fn run_speed_search(
     mut judge: impl FnMut(&SearchSpeed, Run) -> Result<SpeedRun>,
 ) -> Result<SpeedSearchResult> {
     let Plan::Search { search, goal } = &m.plan else {
-        return Err(Error::input(&m.file, "speed.search", "missing: not a speed search"));
+        return Err(m.error("speed.search", "missing: not a speed search"));
     };
     // The open-loop steering, if any, is the same at every speed: its SIS runs are made once.
     let (robot, amplitude_multiple) = super::steering(m, vehicle)?;

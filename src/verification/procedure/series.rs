@@ -3,7 +3,7 @@
 //! direction; a rollover ends its direction's series.
 
 use super::sis::delta_0_3g_deg;
-use crate::foundation::error::{Error, Result};
+use crate::foundation::error::Result;
 use crate::verification::full_vehicle::FullVehicle;
 use crate::verification::manoeuvre::{
     Ending, MAX_SERIES_RUNS, Manoeuvre, Plan, Run, RunSetup, SeriesAmplitude, SteerDirection, closed_loop,
@@ -23,13 +23,12 @@ pub struct SeriesPlan {
 /// The amplitudes of `m`'s series for `vehicle` (runs the SIS once); an error without a series.
 pub fn series_plan(m: &Manoeuvre, vehicle: &FullVehicle) -> Result<SeriesPlan> {
     let Plan::Series { series, sis_file, cap_deg, .. } = &m.plan else {
-        return Err(Error::input(&m.file, "steering.series", "missing: not an amplitude series"));
+        return Err(m.error("steering.series", "missing: not an amplitude series"));
     };
     let delta = delta_0_3g_deg(sis_file, vehicle)?;
     let amplitudes = series.amplitudes(delta, *cap_deg);
     if amplitudes.len() > MAX_SERIES_RUNS * series.directions.len() {
-        return Err(Error::input(
-            &m.file,
+        return Err(m.error(
             "steering.series",
             format!("asks for more than {MAX_SERIES_RUNS} runs with delta_0.3g = {delta:.2} deg"),
         ));
@@ -40,7 +39,7 @@ pub fn series_plan(m: &Manoeuvre, vehicle: &FullVehicle) -> Result<SeriesPlan> {
 /// One run of `m`'s series at amplitude `a`: negated (the mirrored input) for a right-first run.
 pub fn run_amplitude(m: &Manoeuvre, vehicle: &FullVehicle, a: &SeriesAmplitude) -> Result<Run> {
     let Plan::Series { target_kmh, .. } = m.plan else {
-        return Err(Error::input(&m.file, "steering.series", "missing: not an amplitude series"));
+        return Err(m.error("steering.series", "missing: not an amplitude series"));
     };
     let setup =
         RunSetup { target_kmh, robot: m.robot(a.signed_deg().to_radians()), amplitude_multiple: Some(a.sis_multiple) };

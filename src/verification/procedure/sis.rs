@@ -22,8 +22,7 @@ pub fn delta_0_3g_deg(sis_file: &Path, vehicle: &FullVehicle) -> Result<f64> {
 pub fn handwheel_at_0_3g_both_ways(sis: &Manoeuvre, vehicle: &FullVehicle) -> Result<(f64, f64)> {
     let (Plan::Single { target_kmh }, Some(SteeringRobot::Ramp { start_s, rate_rad_s })) = (&sis.plan, sis.robot(0.0))
     else {
-        return Err(Error::input(
-            &sis.file,
+        return Err(sis.error(
             "steering.type",
             "an SIS file must be one run with `type = \"ramp\"` steering (it measures delta_0.3g)",
         ));
@@ -32,7 +31,7 @@ pub fn handwheel_at_0_3g_both_ways(sis: &Manoeuvre, vehicle: &FullVehicle) -> Re
         let robot = Some(SteeringRobot::Ramp { start_s, rate_rad_s });
         let run = closed_loop(sis, &RunSetup { target_kmh: *target_kmh, robot, amplitude_multiple: None }, vehicle)?;
         handwheel_at_0_3g(&run.telemetry)
-            .ok_or_else(|| Error::numerical(sis.file.display(), "the SIS run never reached 0.3 g: no delta_0.3g"))
+            .ok_or_else(|| Error::numerical(sis.label(), "the SIS run never reached 0.3 g: no delta_0.3g"))
     };
     Ok((at_0_3g(rate_rad_s)?, at_0_3g(-rate_rad_s)?))
 }

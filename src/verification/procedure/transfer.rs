@@ -270,16 +270,15 @@ pub fn transfer_map(
     spec: &MapSpec,
     progress: &Progress,
 ) -> Result<TransferMap> {
-    let origin = "transfer map";
     let (axle, settings) = (spec.axle, &spec.settings);
     if cases.is_empty() {
-        return Err(Error::input(origin, "cases", "no cases to map"));
+        return Err(Error::invalid("cases", "no cases to map"));
     }
     if !(1..=25).contains(&spec.n) {
-        return Err(Error::input(origin, "n", format!("give 1 to 25 values per scale, got {}", spec.n)));
+        return Err(Error::invalid("n", format!("give 1 to 25 values per scale, got {}", spec.n)));
     }
     if cases.iter().any(|c| !(c.weight.is_finite() && c.weight >= 0.0)) || cases.iter().all(|c| c.weight == 0.0) {
-        return Err(Error::input(origin, "weight", "case weights must be finite, >= 0 and not all 0"));
+        return Err(Error::invalid("weight", "case weights must be finite, >= 0 and not all 0"));
     }
     let lumped = optimum.get(axle);
     let spring = map_axis(spec.centre.spring, spec.half_span.0, spec.n, settings.spring_bounds);

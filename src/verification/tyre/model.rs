@@ -103,17 +103,14 @@ impl TyreModel for MagicFormula {
 pub const MODELS: [&str; 2] = ["magic_formula", "linear"];
 
 /// The tyre model `model` with its parameters read from `file`: the registration of every model.
-/// An unknown name is an error naming `origin` (the vehicle file) and `key`.
-pub fn load(model: &str, file: &Path, origin: &Path, key: &str) -> Result<Arc<dyn TyreModel>> {
+/// An unknown name is an error at `key` ([`Error::Invalid`]: the caller names the vehicle file that
+/// gave the name).
+pub fn load(model: &str, file: &Path, key: &str) -> Result<Arc<dyn TyreModel>> {
     Ok(match model {
         "magic_formula" => Arc::new(read_tir(file)?),
         "linear" => Arc::new(linear::LinearTyre::load(file)?),
         _ => {
-            return Err(Error::input(
-                origin,
-                key,
-                format!("unknown tyre model `{model}` (known: {})", MODELS.join(", ")),
-            ));
+            return Err(Error::invalid(key, format!("unknown tyre model `{model}` (known: {})", MODELS.join(", "))));
         }
     })
 }

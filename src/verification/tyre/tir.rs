@@ -2,7 +2,7 @@
 //! validation of the coefficients and their ISO signs, and writing back bit for bit.
 
 use super::MagicFormula;
-use crate::foundation::error::{Error, Result, check_positive};
+use crate::foundation::error::{Error, InFile, Result, check_positive};
 use crate::foundation::io::{read_text, write_text};
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -11,8 +11,8 @@ use std::path::Path;
 impl MagicFormula {
     /// Checks the parameters: positive F_z0, R_0, relaxation lengths, VXLOW, LFZO, PCX1, PCY1 and
     /// PKY2, finite coefficients, and ISO signs: `K_x(F_z0) > 0`, `K_yα(F_z0) < 0`. Keys are the
-    /// `.tir` names; `file` names the source.
-    pub fn validate(&self, file: &Path) -> Result<()> {
+    /// `.tir` names ([`Error::Invalid`]: the reader names the file).
+    pub fn validate(&self) -> Result<()> {
         // Scaling factors multiply a coefficient: those of a load, friction, stiffness, shape or
         // curvature must be > 0 (a negative one flips a sign convention, which the ISO checks
         // below cannot all see: a negative LMUY with LKY gives the same forces as |LMUY|); those
@@ -40,30 +40,29 @@ impl MagicFormula {
         for (key, value, strictly_positive) in factors {
             let key = format!("SCALING_COEFFICIENTS.{key}");
             if strictly_positive {
-                check_positive(file, &key, value)?;
+                check_positive(&key, value)?;
             } else if value < 0.0 {
                 let reason = format!("a scaling factor must be >= 0 (0 switches its term off), got {value}");
-                return Err(Error::input(file, key, reason));
+                return Err(Error::invalid(key, reason));
             }
         }
-        check_positive(file, "LONGITUDINAL_COEFFICIENTS.PCX1", self.pcx1)?;
-        check_positive(file, "LATERAL_COEFFICIENTS.PCY1", self.pcy1)?;
-        check_positive(file, "LATERAL_COEFFICIENTS.PKY2", self.pky2)?;
-        check_positive(file, "VERTICAL.FNOMIN", self.fz0_n)?;
-        check_positive(file, "DIMENSION.UNLOADED_RADIUS", self.unloaded_radius_m)?;
-        check_positive(file, "MODEL.VXLOW", self.vx_low_m_s)?;
-        check_positive(file, "LONGITUDINAL_COEFFICIENTS.PTX1 (relaxation length)", self.relaxation_length_x_m)?;
-        check_positive(file, "LATERAL_COEFFICIENTS.PTY1 (relaxation length)", self.relaxation_length_y_m)?;
+        check_positive("LONGITUDINAL_COEFFICIENTS.PCX1", self.pcx1)?;
+        check_positive("LATERAL_COEFFICIENTS.PCY1", self.pcy1)?;
+        check_positive("LATERAL_COEFFICIENTS.PKY2", self.pky2)?;
+        check_positive("VERTICAL.FNOMIN", self.fz0_n)?;
+        check_positive("DIMENSION.UNLOADED_RADIUS", self.unloaded_radius_m)?;
+        check_positive("MODEL.VXLOW", self.vx_low_m_s)?;
+        check_positive("LONGITUDINAL_COEFFICIENTS.PTX1 (relaxation length)", self.relaxation_length_x_m)?;
+        check_positive("LATERAL_COEFFICIENTS.PTY1 (relaxation length)", self.relaxation_length_y_m)?;
         for (section, key, value, _) in self.coefficients() {
             if !value.is_finite() {
-                return Err(Error::input(file, format!("{section}.{key}"), format!("must be finite, got {value}")));
+                return Err(Error::invalid(format!("{section}.{key}"), format!("must be finite, got {value}")));
             }
         }
         let fz0 = self.fz0_n * self.lfzo;
         let kx = self.slip_stiffness_n(fz0);
         if kx.is_nan() || kx <= 0.0 {
-            return Err(Error::input(
-                file,
+            return Err(Error::invalid(
                 "LONGITUDINAL_COEFFICIENTS.PKX1",
                 format!(
                     "slip stiffness K_x at FNOMIN is {kx} N; ISO 8855 needs it positive (driving slip pushes forward)"
@@ -72,8 +71,7 @@ impl MagicFormula {
         }
         let ky = -self.cornering_stiffness_n_per_rad(fz0);
         if ky.is_nan() || ky >= 0.0 {
-            return Err(Error::input(
-                file,
+            return Err(Error::invalid(
                 "LATERAL_COEFFICIENTS.PKY1",
                 format!(
                     "K_y = dF_y/dalpha at FNOMIN is {ky} N/rad; ISO 8855 (TYDEX W-axis) needs it negative, \
@@ -415,9 +413,9 @@ pub fn parse_tir(path: &Path, text: &str) -> Result<MagicFormula> {
     let ptx1 = tir.required("LONGITUDINAL_COEFFICIENTS", "PTX1", "longitudinal relaxation length / R_0")?;
     let pty1 = tir.required("LATERAL_COEFFICIENTS", "PTY1", "lateral relaxation length / R_0")?;
     let pty2 = tir.required("LATERAL_COEFFICIENTS", "PTY2", "load of the peak lateral relaxation length / F_z0")?;
-    check_positive(path, "LATERAL_COEFFICIENTS.PTY2", pty2)?;
+    check_positive("LATERAL_COEFFICIENTS.PTY2", pty2).in_file(path)?;
     tyre.relaxation_length_x_m = sigma_x(ptx1, r0, lsgkp);
     tyre.relaxation_length_y_m = sigma_y(pty1, pty2, r0, tyre.lfzo, lsgal);
-    tyre.validate(path)?;
+    tyre.validate().in_file(path)?;
     Ok(tyre)
 }
