@@ -24,6 +24,16 @@ pub fn sprung_axle_shares_kg(spec: &VehicleSpec) -> [f64; 2] {
     axle_shares_kg(spec.mass.sprung_kg, g.cg_to_front_axle_m, g.cg_to_rear_axle_m, wheelbase)
 }
 
+/// [`sprung_axle_shares_kg`] with the rear share taken as what the front share leaves,
+/// `m_r = m - m_f`: equal to `m a / l` in exact arithmetic and within an ulp of it in floating
+/// point, with the two shares summing to the sprung mass exactly. The full vehicle's strut loads
+/// (`verification::sim::build`) have always been computed this way; they keep it so that their
+/// results stay bit for bit.
+pub fn sprung_axle_shares_summing_kg(spec: &VehicleSpec) -> [f64; 2] {
+    let [front, _] = sprung_axle_shares_kg(spec);
+    [front, spec.mass.sprung_kg - front]
+}
+
 /// A body (mass `m_b`, centre of gravity at the origin) and a payload (mass `m_p`, centre of
 /// gravity at `p`) combined into one rigid body: its mass `m = m_b + m_p`, its centre of gravity
 /// `c = m_p p / m` and each part's offset from it (`-c` and `p - c`), from which

@@ -14,6 +14,7 @@ use super::{
 };
 use crate::foundation::error::{Error, Result};
 use crate::foundation::road::Terrain;
+use crate::foundation::vehicle::mass::sprung_axle_shares_summing_kg;
 use crate::foundation::vehicle::{GRAVITY_M_S2, VehicleSpec};
 use crate::verification::full_vehicle::FullVehicle;
 use crate::verification::tyre::SlipState;
@@ -54,11 +55,9 @@ fn body(mass: &crate::verification::structure::MassData, pose: Pose, linvel: Vec
 }
 
 /// Strut loads (N), front and rear: half of each axle's share of the sprung weight, from the
-/// centre of gravity position of `s`.
+/// centre of gravity position of `s` (the lever rule, [`sprung_axle_shares_summing_kg`]).
 fn strut_loads_n(s: &VehicleSpec) -> [f64; 2] {
-    let wheelbase = s.geometry.cg_to_front_axle_m + s.geometry.cg_to_rear_axle_m;
-    let sprung_front = s.mass.sprung_kg * s.geometry.cg_to_rear_axle_m / wheelbase;
-    let sprung_rear = s.mass.sprung_kg - sprung_front;
+    let [sprung_front, sprung_rear] = sprung_axle_shares_summing_kg(s);
     [0.5 * sprung_front * GRAVITY_M_S2, 0.5 * sprung_rear * GRAVITY_M_S2]
 }
 
