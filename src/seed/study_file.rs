@@ -255,14 +255,20 @@ impl Study {
         Study::from_spec(path, spec, &vehicle_path)
     }
 
-    /// Validates a spec read from `path` (named in errors) and loads its vehicle `vehicle_path`.
+    /// Validates a spec read from `path` (named in errors) and loads its vehicle `vehicle_path`
+    /// (whose errors name it).
     pub fn from_spec(path: &Path, spec: StudySpec, vehicle_path: &Path) -> Result<Study> {
-        Study::checked(path, spec, vehicle_path).in_file(path)
+        Study::check_spec(&spec).in_file(path)?;
+        let vehicle = Vehicle::load(vehicle_path)?;
+        let (cases, road_names) = Study::operating_cases(&spec, &vehicle).in_file(path)?;
+        let study = Study { path: path.to_path_buf(), spec, vehicle, cases, road_names };
+        study.check_runs().in_file(path)?;
+        Ok(study)
     }
 
-    /// [`Study::from_spec`] with the study file's own errors not naming it yet (the vehicle
-    /// file's name theirs).
-    fn checked(path: &Path, spec: StudySpec, vehicle_path: &Path) -> Result<Study> {
+    /// The spec's own numbers: levels present, weights, spacings, speeds, durations, grid and
+    /// map sizes in range.
+    fn check_spec(spec: &StudySpec) -> Result<()> {
         if spec.road.is_empty() {
             return Err(Error::invalid("road", "is empty: give at least one [[road]]"));
         }
@@ -352,7 +358,12 @@ impl Study {
                 ));
             }
         }
-        let vehicle = Vehicle::load(vehicle_path)?;
+        Ok(())
+    }
+
+    /// The operating cases (every road x speed x load, weights normalised) of `spec` on `vehicle`,
+    /// and the road names.
+    fn operating_cases(spec: &StudySpec, vehicle: &Vehicle) -> Result<(Vec<OperatingCase>, Vec<String>)> {
         let loads: Vec<(Option<String>, f64, Vehicle)> = match &spec.load {
             None => vec![(None, 1.0, vehicle.clone())],
             Some(levels) => {
@@ -400,9 +411,13 @@ impl Study {
         for c in &mut cases {
             c.weight /= total;
         }
-        let study = Study { path: path.to_path_buf(), spec, vehicle, cases, road_names };
-        for (ri, r) in study.spec.road.iter().enumerate() {
-            let need = study.needed_road_m();
+        Ok((cases, road_names))
+    }
+
+    /// Every road long enough for the longest run, and each model's problem valid.
+    fn check_runs(&self) -> Result<()> {
+        for (ri, r) in self.spec.road.iter().enumerate() {
+            let need = self.needed_road_m();
             if let Some(l) = r.length_m
                 && l < need
             {
@@ -413,9 +428,9 @@ impl Study {
             }
         }
         for model in [Model::Quarter, Model::Half] {
-            study.problem(model).validate()?;
+            self.problem(model).validate()?;
         }
-        Ok(study)
+        Ok(())
     }
 
     /// Road length the longest run needs (m): the fastest speed times the duration.

@@ -2,7 +2,8 @@
 //! (`foundation <- {seed, verification} <- report <- pipeline <- cli`; the seed and verification
 //! halves never import each other) and no import circle between the second-level modules
 //! (`verification::manoeuvre`, `verification::metrics`, ...); the library names no command-line
-//! flag; no source file is over 600 lines; the simulation step names no concrete tyre or road type.
+//! flag; no source file is over 600 lines; the simulation step names no concrete tyre or road type;
+//! validators take no path and no origin is invented (the loader names the file).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -255,4 +256,95 @@ fn the_simulation_step_names_no_concrete_tyre_or_road() {
     // the road module its height field.
     assert!(!naming(Path::new("src/verification/tyre"), &CONCRETE_TYRES_AND_ROADS).is_empty());
     assert!(!naming(Path::new("src/foundation/road"), &["RoadSurface"]).is_empty());
+}
+
+/// The functions of `text` whose name starts with one of `prefixes` and whose parameter list
+/// names a path (`Path`, `PathBuf`, `AsRef<Path>`), as `name(parameters)`.
+fn path_taking_fns(text: &str, prefixes: &[&str]) -> Vec<String> {
+    let code: String = text.lines().map(|l| l.split("//").next().unwrap_or("")).collect::<Vec<_>>().join("\n");
+    let mut out = Vec::new();
+    let mut rest = code.as_str();
+    while let Some(i) = rest.find("fn ") {
+        let tail = &rest[i + 3..];
+        let name: String = tail.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+        rest = &tail[name.len()..];
+        if name.is_empty() || !prefixes.iter().any(|p| name.starts_with(p)) {
+            continue;
+        }
+        let Some(open) = rest.find('(') else { break };
+        let (mut depth, mut end) = (0usize, open);
+        for (k, c) in rest[open..].char_indices() {
+            match c {
+                '(' => depth += 1,
+                ')' => depth -= 1,
+                _ => {}
+            }
+            if depth == 0 {
+                end = open + k;
+                break;
+            }
+        }
+        let params = &rest[open + 1..end];
+        let names_a_path = params
+            .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .any(|w| w == "Path" || w == "PathBuf" || w == "FsPath");
+        if names_a_path {
+            out.push(format!("{name}({})", params.split_whitespace().collect::<Vec<_>>().join(" ")));
+        }
+        rest = &rest[end..];
+    }
+    out
+}
+
+/// The calls of `text` that invent an origin: `Error::input` with a string literal for its file,
+/// or a `Path::new("<...>")` standing for a file that does not exist.
+fn invented_origins(text: &str) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let code = line.split("//").next().unwrap_or("");
+        for pattern in ["Error::input(\"", "Path::new(\"<"] {
+            if code.contains(pattern) {
+                out.push((n + 1, code.trim().to_string()));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn validators_take_no_path_and_no_origin_is_invented() {
+    // A validator (`check_*`, `validate*`) knows the key and the reason; the loader that read the
+    // file adds it once (`Error::in_file`). Outside the command line nothing stands for a file
+    // that is not one (`"<straight ride>"`, `"transfer map"`).
+    let mut violations = Vec::new();
+    for file in sources(Path::new("src")) {
+        let module = module_of(&file);
+        if module.first().is_some_and(|m| m == "cli" || m == "main") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&file).unwrap();
+        if module.first().is_some_and(|m| ["foundation", "seed", "verification"].contains(&m.as_str())) {
+            for f in path_taking_fns(&text, &["check", "validate"]) {
+                violations.push(format!("{}: fn {f} takes a path", file.display()));
+            }
+        }
+        for (line, code) in invented_origins(&text) {
+            violations.push(format!("{}:{line}: {code}", file.display()));
+        }
+    }
+    assert!(violations.is_empty(), "validators naming the file, or invented origins:\n{}", violations.join("\n"));
+    // The rules see a violation where there is one, and not in a comment or another name.
+    let old = "pub fn check_range(file: &Path, key: &str, value: f64) -> Result<f64> {\n    Ok(value)\n}\n\
+               fn validate_road(&self,\n    f: &FsPath) -> Result<()> { x }\nfn load(path: &Path) {}\n\
+               // fn check(p: &Path)\nfn checked_sum(a: f64) {}";
+    assert_eq!(
+        path_taking_fns(old, &["check", "validate"]),
+        vec![
+            "check_range(file: &Path, key: &str, value: f64)".to_string(),
+            "validate_road(&self, f: &FsPath)".to_string()
+        ]
+    );
+    assert_eq!(invented_origins("Error::input(\"transfer map\", \"n\", r) // Error::input(\"x\"").len(), 1);
+    assert_eq!(invented_origins("let o = Path::new(\"<straight ride>\");").len(), 1);
+    assert!(invented_origins("Error::input(path, \"n\", r)").is_empty());
 }

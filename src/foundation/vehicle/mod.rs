@@ -116,11 +116,15 @@ impl Vehicle {
     /// Validates a spec read from `path` (named in errors; the files the spec names resolve
     /// against it).
     pub fn from_spec(path: &Path, spec: VehicleSpec) -> Result<Vehicle> {
-        Vehicle::checked(path, spec).in_file(path)
+        let [front, rear] = Vehicle::axles(&spec).in_file(path)?;
+        let vehicle = Vehicle { path: path.to_path_buf(), spec, front, rear, load_case: None };
+        vehicle.check_ratings_and_cases().in_file(path)?;
+        Ok(vehicle)
     }
 
-    /// [`Vehicle::from_spec`] with errors that do not name the file yet.
-    fn checked(path: &Path, spec: VehicleSpec) -> Result<Vehicle> {
+    /// Every value of `spec` checked but the ratings and load cases, and its front and rear axles
+    /// (errors at the key, [`Error::Invalid`]).
+    fn axles(spec: &VehicleSpec) -> Result<[Axle; 2]> {
         let m = &spec.mass;
         check_positive("mass.total_kg", m.total_kg)?;
         check_positive("mass.sprung_kg", m.sprung_kg)?;
@@ -156,7 +160,7 @@ impl Vehicle {
         check_range("tyre.rolling_radius_m", t.rolling_radius_m, 0.1, 2.0)?;
         check_positive("tyre.spin_inertia_kg_m2", t.spin_inertia_kg_m2)?;
 
-        let [sprung_front, sprung_rear] = mass::sprung_axle_shares_kg(&spec);
+        let [sprung_front, sprung_rear] = mass::sprung_axle_shares_kg(spec);
         let front = build_axle(
             "front",
             &spec.front,
@@ -176,9 +180,7 @@ impl Vehicle {
         if let Some(fv) = &spec.full_vehicle {
             check_full_vehicle(fv)?;
         }
-        let vehicle = Vehicle { path: path.to_path_buf(), spec, front, rear, load_case: None };
-        vehicle.check_ratings_and_cases()?;
-        Ok(vehicle)
+        Ok([front, rear])
     }
 
     /// Axle loads (kg): each axle's share of the sprung mass plus its unsprung mass, front and
