@@ -364,3 +364,28 @@ fn a_fifo_or_a_device_given_as_a_file_is_refused_at_once() {
     assert!(!out.exists(), "nothing written");
     fails_with(&ridelab(&["inspect", "--vehicle", "/dev/zero"]), &["/dev/zero", "not a regular file"]);
 }
+
+#[test]
+fn a_validator_names_the_key_and_the_loader_names_the_file_once() {
+    use ridelab::foundation::error::{Error, InFile, check_range};
+    // The validator: key and reason, no file; one line.
+    let e = check_range("road.dx_m", 2.0, 0.005, 1.0).unwrap_err();
+    assert_eq!(e.to_string(), "road.dx_m: must lie in [0.005, 1], got 2");
+    // The loader adds the file once; a second file does not replace it.
+    let e = check_range("road.dx_m", 2.0, 0.005, 1.0).in_file("a.toml").in_file("b.toml").unwrap_err();
+    assert_eq!(e.to_string(), "a.toml: road.dx_m: must lie in [0.005, 1], got 2");
+    // A command-line value: the origin the command line maps to a flag.
+    let e = check_range("n", 0.0, 2.0, 201.0).on_command_line().unwrap_err();
+    assert_eq!(e.to_string(), "command line: n: must lie in [2, 201], got 0");
+    // Errors that already say where they are stay as they are.
+    let io = Error::read("x.csv", std::io::Error::from(std::io::ErrorKind::NotFound)).in_file("y.toml");
+    assert!(io.to_string().starts_with("x.csv: cannot read"), "{io}");
+    // Through a loader: a vehicle with a bad value names the file exactly once.
+    let dir = scratch("hostile", "in-file");
+    let v = vehicles_in(&dir);
+    let bad =
+        edited_copy(&v, "vehicles/van.toml", "bad.toml", "cg_to_front_axle_m = 1.1508", "cg_to_front_axle_m = -1.0");
+    let e = ridelab::foundation::vehicle::Vehicle::load(&bad).unwrap_err().to_string();
+    assert_eq!(e.matches("bad.toml").count(), 1, "{e}");
+    assert!(e.ends_with("bad.toml: geometry.cg_to_front_axle_m: must lie in [0.05, 10], got -1"), "{e}");
+}
