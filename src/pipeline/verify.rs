@@ -2,7 +2,7 @@
 //! each load case asked for.
 
 use crate::foundation::curves::CurvesFile;
-use crate::foundation::error::Result;
+use crate::foundation::error::{InFile, Result};
 use crate::foundation::vehicle::Vehicle;
 use crate::verification::procedure::compare::{
     LoadCaseComparison, check_realisations, compare_load_cases, default_load_cases, default_manoeuvres,
@@ -38,7 +38,7 @@ pub fn verify(job: &VerifyJob, out: &Path) -> Result<Vec<LoadCaseComparison>> {
     check_realisations(job.realisations)?;
     let vehicle = super::with_esc(Vehicle::load(&job.vehicle)?, job.esc)?;
     let curves = CurvesFile::load(&job.curves)?;
-    curves.check_against(&job.curves, &vehicle)?;
+    curves.check_against(&vehicle).in_file(&job.curves)?;
     let manoeuvres = if job.manoeuvres.is_empty() { default_manoeuvres() } else { job.manoeuvres.clone() };
     let names = if job.load_cases.is_empty() { default_load_cases(&vehicle) } else { job.load_cases.clone() };
     let cases = esc_cases(load_case_vehicles(&vehicle, &names)?, job.esc)?;

@@ -216,7 +216,7 @@ pub fn rollover_case(cases: &[LoadCaseComparison]) -> Option<RolloverCase> {
         load_case: case.name().to_string(),
         mass_kg: case.mass_kg(),
         esc_on: esc_on(&case.vehicle),
-        manoeuvre: c.manoeuvre.file.display().to_string(),
+        manoeuvre: c.manoeuvre.label(),
         default: TipUp::of(&sc.default),
         optimised: TipUp::of(&sc.optimised),
         ranked: ranked_speeds(sc),
@@ -276,7 +276,7 @@ fn manoeuvre_section(
 ) -> Result<()> {
     let slug = &case_slug(case);
     let stem = c.manoeuvre.stem();
-    let _ = write!(md, "\n{level} {} (`{}`)\n\n", c.name(), c.manoeuvre.file.display());
+    let _ = write!(md, "\n{level} {} (`{}`)\n\n", c.name(), c.manoeuvre.label());
     if let Some(sc) = &c.search {
         md.push_str(&search_section(sc));
         let (bd, bo) =
@@ -442,7 +442,7 @@ pub fn verification_json(cases: &[LoadCaseComparison]) -> serde_json::Value {
         .map(|case| {
             let mut m = serde_json::Map::new();
             for c in &case.comparisons {
-                m.insert(c.manoeuvre.file.display().to_string(), comparison_json(c));
+                m.insert(c.manoeuvre.label(), comparison_json(c));
             }
             serde_json::json!({
                 "load_case": case.load_case,
