@@ -36,17 +36,8 @@ pub fn loaded_vehicle(vehicle: &Path, load_case: Option<&str>, curves: Option<&P
 /// as its file says (`None`). Off on a vehicle without `[full_vehicle.esc]` changes nothing; on
 /// is an error there.
 pub fn with_esc(vehicle: Vehicle, esc: Option<bool>) -> Result<Vehicle> {
-    let Some(on) = esc else { return Ok(vehicle) };
-    let mut v = vehicle;
-    match v.spec.full_vehicle.as_mut().and_then(|f| f.esc.as_mut()) {
-        Some(e) => e.enabled = on,
-        None if on => {
-            return Err(crate::foundation::error::Error::argument(
-                "esc",
-                format!("on, but {} has no [full_vehicle.esc] table", v.path.display()),
-            ));
-        }
-        None => {}
+    match esc {
+        Some(on) => vehicle.with_esc_switched(on),
+        None => Ok(vehicle),
     }
-    Ok(v)
 }

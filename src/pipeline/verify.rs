@@ -37,11 +37,11 @@ pub struct VerifyJob {
 pub fn verify(job: &VerifyJob, out: &Path) -> Result<Vec<LoadCaseComparison>> {
     check_realisations(job.realisations)?;
     let vehicle = super::with_esc(Vehicle::load(&job.vehicle)?, job.esc)?;
+    let names = if job.load_cases.is_empty() { default_load_cases(&vehicle) } else { job.load_cases.clone() };
+    let cases = esc_cases(load_case_vehicles(&vehicle, &names)?, job.esc)?;
     let curves = CurvesFile::load(&job.curves)?;
     curves.check_against(&vehicle).in_file(&job.curves)?;
     let manoeuvres = if job.manoeuvres.is_empty() { default_manoeuvres() } else { job.manoeuvres.clone() };
-    let names = if job.load_cases.is_empty() { default_load_cases(&vehicle) } else { job.load_cases.clone() };
-    let cases = esc_cases(load_case_vehicles(&vehicle, &names)?, job.esc)?;
     let cases = compare_load_cases(&cases, &curves, &manoeuvres, job.realisations)?;
     let staged = crate::foundation::io::StagedDir::new(out)?;
     crate::report::verify::write_all(staged.path(), &job.vehicle, (&job.curves, &curves), &cases)?;

@@ -32,7 +32,7 @@ pub const ESC_COLUMNS: [&str; 8] = [
 
 /// The vehicle's ESC is fitted and on: its runs carry the ESC's channels.
 pub fn esc_on(vehicle: &Vehicle) -> bool {
-    vehicle.spec.full_vehicle.as_ref().and_then(|f| f.esc).is_some_and(|e| e.enabled)
+    vehicle.esc_enabled()
 }
 
 /// Telemetry columns with their units (SI), in file order (without the ESC's

@@ -280,11 +280,12 @@ fn urdf_faults_are_named_as_they_are() {
 
 #[test]
 fn a_command_that_fails_midway_leaves_no_output_behind() {
-    // An FMVSS 126 series on a 20 m road: the first amplitude runs, the second leaves the road.
+    // The fishhook's speed series on an 80 m road: the slower speeds stop on it, a faster one
+    // runs off its end (an input fault, an error; sliding off its side ends a run as `off road`).
     // c9fb417 left the first run's sub-directory (and six files) behind; now nothing is written.
     let dir = scratch("hostile", "midway");
     let m = manoeuvres_in(&dir);
-    let narrow = edited_copy(&m, "manoeuvres/sine-with-dwell.toml", "narrow.toml", "width_m = 100.0", "width_m = 20.0");
+    let narrow = edited_copy(&m, "manoeuvres/fishhook.toml", "short.toml", "length_m = 240.0", "length_m = 80.0");
     let out = dir.join("out");
     fails_with(&ridelab(&["run", s(&narrow), "--out", s(&out)]), &["left the road surface"]);
     assert!(!out.exists(), "a failed run leaves no output directory");
@@ -388,4 +389,31 @@ fn a_validator_names_the_key_and_the_loader_names_the_file_once() {
     let e = ridelab::foundation::vehicle::Vehicle::load(&bad).unwrap_err().to_string();
     assert_eq!(e.matches("bad.toml").count(), 1, "{e}");
     assert!(e.ends_with("bad.toml: geometry.cg_to_front_axle_m: must lie in [0.05, 10], got -1"), "{e}");
+}
+
+#[test]
+fn a_van_sliding_off_the_side_of_the_pad_ends_its_run_as_off_road() {
+    // The FMVSS 126 series on a 20 m wide pad with ESC off: the van spins from 3.5 x and slides
+    // sideways; the run ends `off road` when its CoG comes within OFF_ROAD_MARGIN_M of the side
+    // edge (it used to abort the whole series with "left the road surface"). A run that gets there
+    // after FMVSS 126's last measure (1.75 s after completion of steer) is judged on its measures;
+    // one that slides off before fails.
+    let dir = scratch("hostile", "off-road");
+    let m = manoeuvres_in(&dir);
+    let narrow = edited_copy(&m, "manoeuvres/sine-with-dwell.toml", "narrow.toml", "width_m = 100.0", "width_m = 20.0");
+    let out = dir.join("out");
+    ridelab_ok(&["run", s(&narrow), "--esc", "off", "--out", s(&out), "--no-recording"]);
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let off: Vec<&serde_json::Value> =
+        j["series"].as_array().unwrap().iter().filter(|r| r["ending"] == "off road").collect();
+    assert!(!off.is_empty(), "some run slid off the 20 m pad: {}", j["series"]);
+    let half_width = 10.0 - ridelab::verification::manoeuvre::OFF_ROAD_MARGIN_M;
+    assert!(off.iter().any(|r| r["pass"] == false), "a spinning run fails");
+    for r in off {
+        // Its last telemetry sample is at the margin, no further.
+        let csv = std::fs::read_to_string(out.join(r["dir"].as_str().unwrap()).join("telemetry.csv")).unwrap();
+        let last: Vec<f64> = csv.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+        assert!((last[2].abs() - half_width).abs() < 0.1, "y = {} m at the end", last[2]);
+    }
 }

@@ -10,6 +10,11 @@ use ridelab::foundation::vehicle::Vehicle;
 use ridelab::verification::procedure::compare::default_load_cases;
 use std::path::{Path, PathBuf};
 
+/// The figure directory of a load case's ESC-off runs.
+fn slug_off(slug: &str) -> String {
+    format!("{slug}/esc-off")
+}
+
 /// Softer front and rear curves (near the study's optimum) saved as `dir/optimised.toml`.
 fn softer_curves(dir: &Path) -> PathBuf {
     let v = Vehicle::load(Path::new("vehicles/van.toml")).unwrap();
@@ -113,7 +118,10 @@ fn verify_writes_a_section_per_load_case_with_paired_verdicts_and_heads_with_the
         assert!(out.join(slug).join("fishhook_yaw_rate.svg").exists(), "{slug}");
     }
     assert_eq!(md.matches("\n### ISO 3888-1").count(), 2);
-    assert_eq!(md.matches("\n### NHTSA fishhook").count(), 2);
+    // The fishhook with ESC on (as the van has it) and again with ESC off, in each load case.
+    assert_eq!(md.matches("\n### NHTSA fishhook, tip-up speed series 35 to 50 mph, ESC on (").count(), 2);
+    assert_eq!(md.matches("\n### NHTSA fishhook, tip-up speed series 35 to 50 mph, ESC off (").count(), 2);
+    assert!(out.join(slug_off("full-payload")).join("fishhook_yaw_rate.svg").exists());
     // No range rule left anywhere.
     for (what, text) in [("report.md", &md), ("summary.json", &json), ("stdout", &stdout.to_string())] {
         assert!(!text.to_lowercase().contains("scatter"), "{what} mentions scatter");
@@ -208,4 +216,66 @@ fn a_load_case_the_vehicle_lacks_fails_on_one_line_and_writes_nothing() {
     );
     assert!(!out.exists(), "nothing written");
     assert!(String::from_utf8_lossy(&o.stdout).is_empty());
+}
+
+#[test]
+fn verify_runs_fmvss_126_with_esc_on_and_again_with_esc_off_and_names_where_each_design_fails() {
+    let dir = common::scratch("verify", "fmvss126");
+    let curves = softer_curves(&dir);
+    let out = dir.join("out");
+    let o = common::ridelab_ok(&[
+        "verify",
+        "--curves",
+        curves.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--manoeuvres",
+        "manoeuvres/sine-with-dwell.toml",
+        "--load-case",
+        "kerb + driver",
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let case = &s["load_cases"][0];
+    assert_eq!(case["esc_on"], true);
+    let on = &case["manoeuvres"]["manoeuvres/sine-with-dwell.toml"]["amplitude_series"];
+    let off = &case["esc_off"]["manoeuvres/sine-with-dwell.toml"]["amplitude_series"];
+    // The verdict words against the per-amplitude rows: `pass`, or the first failed multiple of
+    // each direction (FMVSS 126 S5.2: every run of the series must pass).
+    for (what, series) in [("ESC on", on), ("ESC off", off)] {
+        for design in ["default", "optimised"] {
+            let mut first: Vec<String> = Vec::new();
+            for row in series["amplitudes"].as_array().unwrap() {
+                let r = &row[design];
+                if r.is_object() && r["pass"] == false {
+                    let direction = row["amplitude"].as_str().unwrap().split(' ').next().unwrap().to_string();
+                    if !first.iter().any(|f| f.starts_with(&direction)) {
+                        let rolled = if r["rollover"] == true { " (rollover)" } else { "" };
+                        first.push(format!("{}{rolled}", row["amplitude"].as_str().unwrap()));
+                    }
+                }
+            }
+            let word = if first.is_empty() { "pass".to_string() } else { format!("FAIL from {}", first.join(", ")) };
+            assert_eq!(series[design].as_str().unwrap(), word, "{what} {design}");
+        }
+    }
+    // With ESC on the van (kerb + driver) passes with both designs; with it off it fails.
+    assert_eq!((on["default"].as_str().unwrap(), on["optimised"].as_str().unwrap()), ("pass", "pass"));
+    assert!(off["default"].as_str().unwrap().starts_with("FAIL from "), "{off}");
+    // Every ESC-on run reports the ESC's intervention; no ESC-off run does.
+    let esc_of = |series: &serde_json::Value| -> Vec<bool> {
+        series["amplitudes"].as_array().unwrap().iter().map(|r| r["default"]["esc"].is_object()).collect()
+    };
+    assert!(esc_of(on).iter().all(|&e| e) && esc_of(off).iter().all(|&e| !e));
+    // The terminal's second line says both, as the report's list does.
+    let line = stdout.lines().nth(1).unwrap();
+    assert!(
+        line.starts_with("FMVSS 126 at kerb + driver: ESC on default pass, optimised pass; ESC off default FAIL"),
+        "{line}"
+    );
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains(&format!("- {line}")), "report.md lists it");
+    assert_eq!(md.matches("\n### FMVSS 126 sine with dwell at 80 km/h, ESC on (").count(), 1);
+    assert_eq!(md.matches("\n### FMVSS 126 sine with dwell at 80 km/h, ESC off (").count(), 1);
 }

@@ -77,3 +77,27 @@ impl EscSpec {
         Ok(())
     }
 }
+
+impl super::Vehicle {
+    /// The vehicle has an ESC and it is switched on.
+    pub fn esc_enabled(&self) -> bool {
+        self.spec.full_vehicle.as_ref().and_then(|f| f.esc).is_some_and(|e| e.enabled)
+    }
+
+    /// The vehicle with its ESC switched on (`true`) or off; an error at the key `esc` when asked
+    /// on and the file has no `[full_vehicle.esc]` table (off changes nothing there).
+    pub fn with_esc_switched(&self, on: bool) -> Result<super::Vehicle> {
+        let mut v = self.clone();
+        match v.spec.full_vehicle.as_mut().and_then(|f| f.esc.as_mut()) {
+            Some(e) => e.enabled = on,
+            None if on => {
+                return Err(Error::argument(
+                    "esc",
+                    format!("on, but {} has no [full_vehicle.esc] table", v.path.display()),
+                ));
+            }
+            None => {}
+        }
+        Ok(v)
+    }
+}

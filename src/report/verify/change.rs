@@ -199,6 +199,9 @@ fn no_interval(c: &Comparison) -> Option<String> {
     if let Some(sc) = &c.search {
         return Some(format!("speed search, one run at {}: no realisations, no interval", sc.shown.label()));
     }
+    if let Some(sc) = &c.series {
+        return Some(format!("amplitude series, one run at {}: no realisations, no interval", sc.shown.label()));
+    }
     (c.realisations.len() < 2).then(|| "one realisation: no interval".to_string())
 }
 

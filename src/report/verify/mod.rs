@@ -4,10 +4,12 @@
 
 mod change;
 mod search;
+mod series;
 mod terminal;
 
 pub use change::{ChangeRow, PRACTICAL_THRESHOLDS, PracticalThreshold, Quantity, Threshold, change_rows, threshold};
 pub use search::{SPIN_OUT_SIDESLIP_DEG, SearchRow, SearchRowRun, search_rows};
+pub use series::{SeriesRow, SeriesRowRun, series_rows, series_verdict};
 pub use terminal::terminal_lines;
 
 use crate::foundation::curves::CurvesFile;
@@ -21,6 +23,7 @@ use crate::verification::manoeuvre::{SearchGoal, Telemetry};
 use crate::verification::procedure::compare::{Comparison, LoadCaseComparison, SearchComparison};
 use crate::verification::sim::CORNERS;
 use search::search_section;
+use series::series_section;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -262,21 +265,59 @@ pub fn headline(cases: &[LoadCaseComparison]) -> String {
     s
 }
 
-/// The report's paragraph on reading a table of paired changes.
-const HOW_TO_READ: &str = "Each metric's *change* is the paired change, optimised minus default on each road realisation (both designs on the same roads), as its mean ± the half-width of its Student-t 95 % interval. It is *negligible* when the whole interval lies within the metric's practical threshold (column *threshold*; docs/commands.md gives each with its reason), else *significant* when the interval excludes zero and *not significant* when it holds zero. A speed search (the fishhook) runs one road per speed: its rows have no interval, and its tip-up table says what the series found.";
+/// One line per load case and open-loop test with ESC on and off: the FMVSS 126 verdicts and the
+/// fishhook's results, default against optimised (`FMVSS 126 at kerb + driver: ESC on default
+/// pass, optimised pass; ESC off default FAIL from left 3.5 x (rollover), optimised ...`).
+pub fn esc_lines(cases: &[LoadCaseComparison]) -> Vec<String> {
+    let mut out = Vec::new();
+    for case in cases {
+        let find = |cs: &[Comparison], series: bool| {
+            cs.iter().find(|c| if series { c.series.is_some() } else { c.search.is_some() }).cloned()
+        };
+        let on = if esc_on(&case.vehicle) { "ESC on" } else { "ESC off" };
+        if let Some(c) = find(&case.comparisons, true) {
+            let sc = c.series.as_ref().expect("a series");
+            let mut line = format!(
+                "FMVSS 126 at {}: {on} default {}, optimised {}",
+                case.name(),
+                series_verdict(&sc.default),
+                series_verdict(&sc.optimised)
+            );
+            if let Some(off) = find(&case.esc_off, true).and_then(|c| c.series) {
+                let _ = write!(
+                    line,
+                    "; ESC off default {}, optimised {}",
+                    series_verdict(&off.default),
+                    series_verdict(&off.optimised)
+                );
+            }
+            out.push(format!("{line}."));
+        }
+        if let Some(off) = find(&case.esc_off, false).and_then(|c| c.search) {
+            let (d, o) = (TipUp::of(&off.default), TipUp::of(&off.optimised));
+            out.push(format!("Fishhook at {}, ESC off: default {}; optimised {}.", case.name(), d.text(), o.text()));
+        }
+    }
+    out
+}
 
-/// One manoeuvre's section of the report, headed at `level` (`##` or `###`), its figures under
-/// `slug` in `dir`.
+/// The report's paragraph on reading a table of paired changes.
+const HOW_TO_READ: &str = "Each metric's *change* is the paired change, optimised minus default on each road realisation (both designs on the same roads), as its mean ± the half-width of its Student-t 95 % interval. It is *negligible* when the whole interval lies within the metric's practical threshold (column *threshold*; docs/commands.md gives each with its reason), else *significant* when the interval excludes zero and *not significant* when it holds zero. A speed search (the fishhook) runs one road per speed and an amplitude series (FMVSS 126) one run per amplitude: their rows have no interval, and their tables say what the series found. With ESC on (as the van has it) the fishhook and FMVSS 126 are run again with ESC off: what the suspension does without the ESC's help.";
+
+/// One manoeuvre's section of the report, headed at `level` (`##` or `###`) with `suffix`
+/// after its name, its figures under `slug` in `dir`; `esc`: the vehicle's ESC was on.
 fn manoeuvre_section(
     dir: &Path,
-    case: &LoadCaseComparison,
+    (slug, suffix, esc): (&str, &str, bool),
     c: &Comparison,
     level: &str,
     md: &mut String,
 ) -> Result<()> {
-    let slug = &case_slug(case);
     let stem = c.manoeuvre.stem();
-    let _ = write!(md, "\n{level} {} (`{}`)\n\n", c.name(), c.manoeuvre.label());
+    let _ = write!(md, "\n{level} {}{suffix} (`{}`)\n\n", c.name(), c.manoeuvre.label());
+    if let Some(sc) = &c.series {
+        md.push_str(&series_section(sc));
+    }
     if let Some(sc) = &c.search {
         md.push_str(&search_section(sc));
         let (bd, bo) =
@@ -286,7 +327,7 @@ fn manoeuvre_section(
                 md,
                 "At {} the van spins out (max |sideslip| {bd:.1} deg with the default curves, {bo:.1} deg with the optimised; above {SPIN_OUT_SIDESLIP_DEG:.0} deg counts as a spin-out here; ESC {}): a wheel lift there comes from the van sliding sideways, not from an on-road roll, and does not rank the designs.\n",
                 sc.shown.label(),
-                if esc_on(&case.vehicle) { "on" } else { "off" }
+                if esc { "on" } else { "off" }
             );
         }
     }
@@ -297,11 +338,17 @@ fn manoeuvre_section(
         wd.what, wd.from_s, wd.to_s, wo.from_s, wo.to_s
     );
     let n = c.realisations.len();
-    if c.search.is_some() {
+    if let Some(sc) = &c.search {
         let _ = writeln!(
             md,
             "The table is of one run per design at {}: a speed search has no road realisations, so no change here has an interval or a verdict.\n",
-            c.search.as_ref().map_or_else(String::new, |sc| sc.shown.label())
+            sc.shown.label()
+        );
+    } else if let Some(sc) = &c.series {
+        let _ = writeln!(
+            md,
+            "The table is of one run per design at {}: an amplitude series has no road realisations, so no change here has an interval or a verdict.\n",
+            sc.shown.label()
         );
     } else if n > 1 {
         let _ = writeln!(
@@ -391,12 +438,16 @@ fn manoeuvre_section(
 /// a sub-section per manoeuvre.
 pub fn write_report(dir: &Path, vehicle: &Path, curves: &Path, cases: &[LoadCaseComparison]) -> Result<()> {
     let mut md = format!(
-        "# Verification: default against optimised curves\n\nVehicle `{}`, curves `{}`, ridelab {}.\n\n**{}**\n\n{HOW_TO_READ}\n",
+        "# Verification: default against optimised curves\n\nVehicle `{}`, curves `{}`, ridelab {}.\n\n**{}**\n\n",
         vehicle.display(),
         curves.display(),
         env!("CARGO_PKG_VERSION"),
         headline(cases)
     );
+    for line in esc_lines(cases) {
+        let _ = writeln!(md, "- {line}");
+    }
+    let _ = writeln!(md, "\n{HOW_TO_READ}");
     for case in cases {
         match &case.load_case {
             Some(name) => {
@@ -406,8 +457,14 @@ pub fn write_report(dir: &Path, vehicle: &Path, curves: &Path, cases: &[LoadCase
                 let _ = write!(md, "\n## The vehicle as built ({:.1} kg, no load case)\n", case.mass_kg());
             }
         }
+        let slug = case_slug(case);
+        let esc = esc_on(&case.vehicle);
         for c in &case.comparisons {
-            manoeuvre_section(dir, case, c, "###", &mut md)?;
+            manoeuvre_section(dir, (&slug, if esc { ", ESC on" } else { "" }, esc), c, "###", &mut md)?;
+        }
+        let off = under(&slug, "esc-off");
+        for c in &case.esc_off {
+            manoeuvre_section(dir, (&off, ", ESC off", false), c, "###", &mut md)?;
         }
     }
     write_text(&dir.join("report.md"), &md)
@@ -430,6 +487,15 @@ pub fn comparison_json(c: &Comparison) -> serde_json::Value {
             "speeds": search_rows(sc),
         });
     }
+    if let Some(sc) = &c.series {
+        entry["amplitude_series"] = serde_json::json!({
+            "default": series_verdict(&sc.default),
+            "optimised": series_verdict(&sc.optimised),
+            "delta_0_3g_deg": [sc.default.delta_0_3g_deg, sc.optimised.delta_0_3g_deg],
+            "shown": sc.shown,
+            "amplitudes": series_rows(sc),
+        });
+    }
     entry
 }
 
@@ -440,19 +506,25 @@ pub fn verification_json(cases: &[LoadCaseComparison]) -> serde_json::Value {
     let per_case: Vec<serde_json::Value> = cases
         .iter()
         .map(|case| {
-            let mut m = serde_json::Map::new();
-            for c in &case.comparisons {
-                m.insert(c.manoeuvre.label(), comparison_json(c));
-            }
+            let by_file = |cs: &[Comparison]| {
+                let mut m = serde_json::Map::new();
+                for c in cs {
+                    m.insert(c.manoeuvre.label(), comparison_json(c));
+                }
+                serde_json::Value::Object(m)
+            };
             serde_json::json!({
                 "load_case": case.load_case,
                 "mass_kg": case.mass_kg(),
-                "manoeuvres": m,
+                "esc_on": esc_on(&case.vehicle),
+                "manoeuvres": by_file(&case.comparisons),
+                "esc_off": by_file(&case.esc_off),
             })
         })
         .collect();
     serde_json::json!({
         "headline": headline(cases),
+        "esc": esc_lines(cases),
         "rollover": rollover_case(cases),
         "practical_thresholds": PRACTICAL_THRESHOLDS,
         "load_cases": per_case,

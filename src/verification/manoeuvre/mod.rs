@@ -15,6 +15,6 @@ pub mod validate;
 
 pub use course::{Cone, ConeEdge, ConeStation, Course};
 pub use plan::{AmplitudeSource, Manoeuvre, Plan, SearchGoal, SteeringAmplitude};
-pub use run::{Ending, Run, RunSetup, Telemetry, closed_loop, closed_loop_on, drive};
+pub use run::{Ending, OFF_ROAD_MARGIN_M, Run, RunSetup, Telemetry, closed_loop, closed_loop_on, drive};
 pub use spec::*;
 pub use test_driver::{Driver, TestDriver};

@@ -30,6 +30,12 @@ pub enum Ending {
     /// |roll| passed [`ROLLOVER_ROLL_DEG`].
     #[serde(rename = "rollover")]
     Rollover,
+    /// The vehicle came within [`OFF_ROAD_MARGIN_M`] of a side edge of the road surface (it slid
+    /// off the test pad sideways, as a spinning vehicle does): the run ends there, its measures as
+    /// far as they got. Running off the road's end stays an error: the road is too short for the
+    /// manoeuvre, an input fault.
+    #[serde(rename = "off road")]
+    OffRoad,
 }
 
 impl Ending {
@@ -39,6 +45,7 @@ impl Ending {
             Ending::TimeLimit => "time limit",
             Ending::Stopped => "stopped",
             Ending::Rollover => "rollover",
+            Ending::OffRoad => "off road",
         }
     }
 }
@@ -51,6 +58,10 @@ impl std::fmt::Display for Ending {
 
 /// A roll angle beyond this ends the run as a rollover (deg).
 pub const ROLLOVER_ROLL_DEG: f64 = 60.0;
+
+/// Distance from the CoG (m) within which the road surface must extend to either side: more than
+/// half the van's length, so every wheel is on the surface while the run goes on.
+pub const OFF_ROAD_MARGIN_M: f64 = 3.0;
 
 /// Below this forward speed after the stop the vehicle counts as standing (m/s).
 pub const STANDSTILL_M_S: f64 = 0.02;
@@ -149,7 +160,8 @@ pub fn closed_loop_on(m: &Manoeuvre, setup: &RunSetup, vehicle: &FullVehicle, ro
 
 /// The run loop: `driver` drives `sim` (time step `dt_s`) for at most `steps` steps, recording every step's state,
 /// demands and deviation from `course`'s path; a roll beyond [`ROLLOVER_ROLL_DEG`] ends it as a
-/// rollover, [`STANDSTILL_S`] at standstill while the driver stops as stopped.
+/// rollover, the CoG within [`OFF_ROAD_MARGIN_M`] of the surface's side edge as off road,
+/// [`STANDSTILL_S`] at standstill while the driver stops as stopped.
 pub fn drive(
     sim: &mut Simulation,
     driver: &mut dyn Driver,
@@ -168,6 +180,12 @@ pub fn drive(
         t.demands.push([inputs.drive, inputs.brake]);
         if s.roll_pitch_yaw_rad[0].abs() > ROLLOVER_ROLL_DEG.to_radians() {
             t.ending = Ending::Rollover;
+            break;
+        }
+        let [x, y, z] = s.position_m;
+        let m = OFF_ROAD_MARGIN_M;
+        if [[x, y + m, z], [x, y - m, z]].iter().any(|p| sim.road().contact_below(*p).is_none()) {
+            t.ending = Ending::OffRoad;
             break;
         }
         if !(driver.stopping() && s.velocity_body_m_s[0].abs() < STANDSTILL_M_S) {

@@ -1,20 +1,24 @@
 //! Verification (seed section 5.3): the full vehicle through the ride test and the handling
 //! manoeuvres with the default and the optimised curves, run side by side.
 
-use super::{RunResult, SpeedRun, SpeedSearchResult, run_single, run_speed_search};
+use super::{
+    RunResult, SeriesResult, SeriesRun, SpeedRun, SpeedSearchResult, run_series, run_single, run_speed_search,
+};
 use crate::foundation::curves::CurvesFile;
 use crate::foundation::error::{Error, Result};
 use crate::foundation::vehicle::Vehicle;
 use crate::verification::full_vehicle::FullVehicle;
-use crate::verification::manoeuvre::{Manoeuvre, Plan, SearchSpeed};
+use crate::verification::manoeuvre::{Manoeuvre, Plan, SearchSpeed, SeriesAmplitude};
 use crate::verification::metrics::Metrics;
 use rayon::prelude::*;
 use std::path::PathBuf;
 
-/// The verification manoeuvres of the seed paper shipped with ridelab: the ride test, the
-/// ISO 3888-1 lane change and the fishhook.
+/// The verification manoeuvres shipped with ridelab: the seed paper's ride test, ISO 3888-1 lane
+/// change and NHTSA fishhook, and the FMVSS 126 sine-with-dwell series (the ESC standard).
 pub fn default_manoeuvres() -> Vec<PathBuf> {
-    ["manoeuvres/ride.toml", "manoeuvres/iso3888-1.toml", "manoeuvres/fishhook.toml"].map(PathBuf::from).to_vec()
+    ["manoeuvres/ride.toml", "manoeuvres/iso3888-1.toml", "manoeuvres/fishhook.toml", "manoeuvres/sine-with-dwell.toml"]
+        .map(PathBuf::from)
+        .to_vec()
 }
 
 /// Road realisations a rough-road manoeuvre runs on in `verify` and `study` by default: five
@@ -43,6 +47,29 @@ pub struct Comparison {
     /// A speed search's results with both designs (the NHTSA fishhook's tip-up series); then
     /// `default` and `optimised` are the runs at [`SearchComparison::shown`].
     pub search: Option<SearchComparison>,
+    /// An amplitude series' results with both designs (FMVSS 126); then `default` and
+    /// `optimised` are the runs at [`SeriesComparison::shown`].
+    pub series: Option<SeriesComparison>,
+}
+
+/// An FMVSS 126 amplitude series run with both sets of curves (each design's own delta_0.3g).
+#[derive(Debug, Clone)]
+pub struct SeriesComparison {
+    /// With the default curves.
+    pub default: SeriesResult,
+    /// With the optimised curves.
+    pub optimised: SeriesResult,
+    /// The amplitude of the runs the report's table and figures show: the largest multiple of
+    /// the first direction both designs ran and passed (else the first both ran).
+    pub shown: SeriesAmplitude,
+}
+
+impl Comparison {
+    /// The comparison is of one run per design (a speed search or an amplitude series), not of
+    /// road realisations: it has no interval.
+    pub fn single_runs(&self) -> bool {
+        self.search.is_some() || self.series.is_some()
+    }
 }
 
 /// A speed search run with both sets of curves.
@@ -73,6 +100,9 @@ pub struct LoadCaseComparison {
     pub vehicle: Vehicle,
     /// Every manoeuvre compared, in the order given.
     pub comparisons: Vec<Comparison>,
+    /// The speed searches and amplitude series (fishhook, FMVSS 126) again with the ESC off, when
+    /// the vehicle has one switched on: what the suspension does without the ESC's help.
+    pub esc_off: Vec<Comparison>,
 }
 
 impl LoadCaseComparison {
@@ -130,7 +160,15 @@ pub fn compare_load_cases(
         .map(|(load_case, v)| {
             let loaded = full.with_vehicle(v.clone())?;
             let comparisons = compare_full(&loaded, curves, manoeuvres, realisations)?;
-            Ok(LoadCaseComparison { load_case: load_case.clone(), vehicle: v.clone(), comparisons })
+            let esc_off = if v.esc_enabled() {
+                let open_loop: Vec<PathBuf> =
+                    comparisons.iter().filter(|c| c.single_runs()).filter_map(|c| c.manoeuvre.file.clone()).collect();
+                let off = full.with_vehicle(v.with_esc_switched(false)?)?;
+                compare_full(&off, curves, &open_loop, realisations)?
+            } else {
+                Vec::new()
+            };
+            Ok(LoadCaseComparison { load_case: load_case.clone(), vehicle: v.clone(), comparisons, esc_off })
         })
         .collect()
 }
@@ -147,10 +185,11 @@ pub fn check_realisations(realisations: usize) -> Result<()> {
     Ok(())
 }
 
-/// Runs every manoeuvre with `vehicle` as given and with `curves` applied: one run each (an
-/// amplitude series is an error) on the file's road and, for a manoeuvre with a rough section,
+/// Runs every manoeuvre with `vehicle` as given and with `curves` applied: one run each on the
+/// file's road and, for a manoeuvre with a rough section,
 /// on `realisations - 1` more realisations of it (seeds `seed + 1`, `seed + 2`, ...), in
-/// parallel; a speed search (the fishhook's tip-up series) runs whole with each design.
+/// parallel; a speed search (the fishhook's tip-up series) and an amplitude series (FMVSS 126)
+/// run whole with each design.
 pub fn compare(
     vehicle: &Vehicle,
     curves: &CurvesFile,
@@ -174,8 +213,10 @@ fn compare_full(
         .iter()
         .map(|file| {
             let m = Manoeuvre::load(file)?;
-            if let Plan::Search { .. } = m.plan {
-                return compare_search(m, vehicle, &optimised);
+            match m.plan {
+                Plan::Search { .. } => return compare_search(m, vehicle, &optimised),
+                Plan::Series { .. } => return compare_series(m, vehicle, &optimised),
+                Plan::Single { .. } => {}
             }
             let default = RunResult::judge(&m, vehicle, run_single(&m, vehicle)?);
             let opt = RunResult::judge(&m, &optimised, run_single(&m, &optimised)?);
@@ -201,7 +242,15 @@ fn compare_full(
                 .collect::<Result<_>>()?;
             let mut all = vec![(default.metrics.clone(), opt.metrics.clone())];
             all.extend(extra);
-            Ok(Comparison { manoeuvre: m, default, optimised: opt, realisations: all, seeds, search: None })
+            Ok(Comparison {
+                manoeuvre: m,
+                default,
+                optimised: opt,
+                realisations: all,
+                seeds,
+                search: None,
+                series: None,
+            })
         })
         .collect()
 }
@@ -234,5 +283,50 @@ fn compare_search(m: Manoeuvre, vehicle: &FullVehicle, optimised: &FullVehicle) 
         realisations,
         seeds: Vec::new(),
         search: Some(SearchComparison { default: d, optimised: o, shown }),
+        series: None,
+    })
+}
+
+/// An amplitude series (FMVSS 126) with the default `vehicle` and the `optimised` one, the two
+/// designs in parallel; each keeps only the telemetry of the run at the shown amplitude.
+fn compare_series(m: Manoeuvre, vehicle: &FullVehicle, optimised: &FullVehicle) -> Result<Comparison> {
+    let series = |v: &FullVehicle| -> Result<(SeriesResult, Vec<(SeriesAmplitude, RunResult)>)> {
+        let mut runs = Vec::new();
+        let mut results = Vec::new();
+        let outcome = run_series(&m, v, |a, run| {
+            let r = RunResult::judge(&m, v, run);
+            runs.push(SeriesRun::new(a, &r.metrics, r.verdicts.clone()));
+            results.push((*a, r));
+            Ok(())
+        })?;
+        Ok((SeriesResult::new(&outcome, runs), results))
+    };
+    let (d, o) = rayon::join(|| series(vehicle), || series(optimised));
+    let ((d, mut d_runs), (o, mut o_runs)) = (d?, o?);
+    let first = d.planned.first().map(|a| a.direction);
+    let both = |a: &SeriesAmplitude| o_runs.iter().any(|(b, _)| b.direction == a.direction && b.index == a.index);
+    // The largest amplitude of the first direction that both designs ran and passed (the most
+    // severe run both handle), else the first both ran.
+    let passed = |runs: &[SeriesRun], a: &SeriesAmplitude| {
+        runs.iter().any(|r| r.amplitude.direction == a.direction && r.amplitude.index == a.index && r.pass)
+    };
+    let ran = |a: &SeriesAmplitude| Some(a.direction) == first && both(a);
+    let clean = d_runs.iter().rposition(|(a, _)| ran(a) && passed(&d.runs, a) && passed(&o.runs, a));
+    let Some(k) = clean.or_else(|| d_runs.iter().position(|(a, _)| ran(a))) else {
+        return Err(m.error("steering.series", "no amplitude run by both designs"));
+    };
+    let (shown, default) = d_runs.swap_remove(k);
+    let j =
+        o_runs.iter().position(|(b, _)| b.direction == shown.direction && b.index == shown.index).expect("both ran it");
+    let (_, opt) = o_runs.swap_remove(j);
+    let realisations = vec![(default.metrics.clone(), opt.metrics.clone())];
+    Ok(Comparison {
+        manoeuvre: m,
+        default,
+        optimised: opt,
+        realisations,
+        seeds: Vec::new(),
+        search: None,
+        series: Some(SeriesComparison { default: d, optimised: o, shown }),
     })
 }
