@@ -187,15 +187,16 @@ fn ranked_speeds(sc: &SearchComparison) -> Option<RankedSpeeds> {
     if rows.is_empty() {
         return None;
     }
-    let max = |f: fn(&SearchRowRun) -> f64, design: fn(&SearchRow) -> &Option<SearchRowRun>| {
-        rows.iter().filter_map(|r| design(r).as_ref()).map(f).fold(0.0, f64::max)
+    let max = |f: fn(&SearchRowRun) -> f64, optimised: bool| {
+        rows.iter()
+            .filter_map(|r| if optimised { r.optimised.as_ref() } else { r.default.as_ref() })
+            .map(f)
+            .fold(0.0, f64::max)
     };
-    let (d, o): (fn(&SearchRow) -> &Option<SearchRowRun>, fn(&SearchRow) -> &Option<SearchRowRun>) =
-        (|r| &r.default, |r| &r.optimised);
     Some(RankedSpeeds {
         speeds: rows.iter().map(|r| r.speed.clone()).collect(),
-        lift_mm: [max(|r| r.max_two_wheel_lift_mm, d), max(|r| r.max_two_wheel_lift_mm, o)],
-        max_abs_roll_deg: [max(|r| r.max_abs_roll_deg, d), max(|r| r.max_abs_roll_deg, o)],
+        lift_mm: [max(|r| r.max_two_wheel_lift_mm, false), max(|r| r.max_two_wheel_lift_mm, true)],
+        max_abs_roll_deg: [max(|r| r.max_abs_roll_deg, false), max(|r| r.max_abs_roll_deg, true)],
     })
 }
 
