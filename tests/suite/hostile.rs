@@ -327,6 +327,19 @@ fn a_tyre_too_stiff_for_the_time_step_is_refused_before_it_can_fake_a_result() {
 fn usage_errors_exit_2_as_the_readme_says() {
     let o = ridelab(&["run", "--no-such-flag"]);
     assert_eq!(o.status.code(), Some(2));
+    // On one line, as every other error: clap's text without its usage block and `--help` hint.
+    for args in [
+        &["run", "--no-such-flag"][..],
+        &["verify", "--curves", "x.toml", "--esc", "maybe"],
+        &["study", "--esc", "maybe"],
+    ] {
+        let o = ridelab(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!((o.status.code(), err.trim_end().lines().count()), (Some(2), 1), "{args:?}: {err}");
+        assert!(err.starts_with("error: ") && !err.contains("For more information"), "{err}");
+    }
+    let err = String::from_utf8_lossy(&ridelab(&["study", "--esc", "maybe"]).stderr).to_string();
+    assert!(err.contains("'maybe'") && err.contains("--esc") && err.contains("on, off"), "{err}");
     let readme = std::fs::read_to_string("README.md").unwrap();
     assert!(readme.contains("| 2 |"), "the README's exit-code table names 2");
 }
