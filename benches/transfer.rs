@@ -58,6 +58,7 @@ fn main() {
         })
         .collect();
     let progress = Progress::on_terminal();
+    let full = ridelab::verification::full_vehicle::FullVehicle::load(&cases[0].vehicle).expect("URDF and tyre load");
     let mut maps = Vec::new();
     let mut total_s = 0.0;
     for (axle, model, base, best) in &lumped_base {
@@ -65,7 +66,7 @@ fn main() {
         let start = Instant::now();
         let spec =
             MapSpec { axle: *axle, centre, half_span: (0.3, 0.6), n: N, settings: TransferSettings::for_model(*model) };
-        let map = transfer_map(&cases, &optimum, &spec, &progress).expect("map runs");
+        let map = transfer_map(&full, &cases, &optimum, &spec, &progress).expect("map runs");
         let wall = start.elapsed().as_secs_f64();
         total_s += wall;
         let rides = (map.cells.len() + usize::from(map.lumped_cell.is_none()) + 1) * CASES;

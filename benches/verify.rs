@@ -49,9 +49,10 @@ fn main() {
     let names = default_load_cases(&v);
     assert_eq!(names, ["kerb + driver", "full payload"]);
     let cases = load_case_vehicles(&v, &names).expect("load cases");
+    let model = ridelab::verification::full_vehicle::FullVehicle::load(&v).expect("URDF and tyre load");
     let runs = 3;
     let (full, full_cpu) = median(runs, || {
-        let c = compare_load_cases(&cases, &curves, &files, DEFAULT_REALISATIONS).expect("runs");
+        let c = compare_load_cases(&model, &cases, &curves, &files, DEFAULT_REALISATIONS).expect("runs");
         std::hint::black_box(c);
     });
     println!(
@@ -60,14 +61,14 @@ fn main() {
         names.join(", ")
     );
     let (one, one_cpu) = median(runs, || {
-        let c = compare_load_cases(&cases[..1], &curves, &files, 1).expect("runs");
+        let c = compare_load_cases(&model, &cases[..1], &curves, &files, 1).expect("runs");
         std::hint::black_box(c);
     });
     println!(
         "verify in one load case ({}), one realisation: median {one:.3} s of {runs}, CPU {one_cpu:.3} s",
         names[0]
     );
-    let c = compare_load_cases(&cases, &curves, &files, 1).expect("runs");
+    let c = compare_load_cases(&model, &cases, &curves, &files, 1).expect("runs");
     let dir = std::env::temp_dir().join("ridelab-bench-verify");
     let (rec, _) = median(runs, || {
         ridelab::report::verify::write_case_recording(&dir, &curves, &c).expect("records");

@@ -9,6 +9,7 @@ use crate::foundation::progress::Progress;
 use crate::report::study::{summary_json, write_study, write_summary};
 use crate::seed::study::Study;
 use crate::seed::study_file::Study as StudyFile;
+use crate::verification::full_vehicle::FullVehicle;
 use crate::verification::procedure::compare::{
     LoadCaseComparison, compare_load_cases, default_manoeuvres, load_case_vehicles,
 };
@@ -55,8 +56,16 @@ pub fn study(
     let vehicle = super::with_esc(file.vehicle.clone(), esc)?;
     let vehicle_path = vehicle.path.clone();
     let vehicle_path = vehicle_path.as_path();
+    // The URDF and the tyre file read once, before the lumped study, for every full-vehicle run.
+    let full = match vehicle.spec.full_vehicle {
+        Some(_) => Some(FullVehicle::load(&vehicle)?),
+        None => None,
+    };
     let study = crate::seed::study::run(&file, progress)?;
-    let transfer = transfer_maps(&file, &study, progress)?;
+    let transfer = match &full {
+        Some(full) => transfer_maps(full, &file, &study, progress)?,
+        None => Vec::new(),
+    };
     let staged = StagedDir::new(out)?;
     let dir = staged.path();
     write_study(dir, &file, &study, &transfer)?;
@@ -64,10 +73,10 @@ pub fn study(
         crate::report::transfer::write_transfer(dir, &transfer)?;
     }
     let curves_path = out.join("optimised.toml");
-    let comparisons = if vehicle.spec.full_vehicle.is_some() {
+    let comparisons = if let Some(full) = &full {
         let cases = load_case_vehicles(&vehicle, &file.load_cases())?;
         let cases = super::verify::esc_cases(cases, esc)?;
-        let cases = compare_load_cases(&cases, &study.curves, &default_manoeuvres(), realisations)?;
+        let cases = compare_load_cases(full, &cases, &study.curves, &default_manoeuvres(), realisations)?;
         crate::report::verify::write_all(&dir.join("verify"), vehicle_path, (&curves_path, &study.curves), &cases)?;
         Some(cases)
     } else {
@@ -83,7 +92,7 @@ pub fn study(
 /// `[full_vehicle]` map around the lumped optimum (the other axle at its optimum) over every
 /// operating case on its first `realisations` road realisations, the same roads, speeds and
 /// loads the lumped models drove; empty when the file or the vehicle has no full-vehicle part.
-fn transfer_maps(file: &StudyFile, study: &Study, progress: &Progress) -> Result<Vec<TransferMap>> {
+fn transfer_maps(full: &FullVehicle, file: &StudyFile, study: &Study, progress: &Progress) -> Result<Vec<TransferMap>> {
     let (Some(t), Some(_)) = (&file.spec.full_vehicle, &file.vehicle.spec.full_vehicle) else {
         return Ok(Vec::new());
     };
@@ -120,7 +129,7 @@ fn transfer_maps(file: &StudyFile, study: &Study, progress: &Progress) -> Result
                     damper_bounds: s.damper_bounds,
                 },
             };
-            transfer_map(&cases, &design, &spec, progress)
+            transfer_map(full, &cases, &design, &spec, progress)
         })
         .collect()
 }

@@ -42,7 +42,8 @@ pub fn verify(job: &VerifyJob, out: &Path) -> Result<Vec<LoadCaseComparison>> {
     let curves = CurvesFile::load(&job.curves)?;
     curves.check_against(&vehicle).in_file(&job.curves)?;
     let manoeuvres = if job.manoeuvres.is_empty() { default_manoeuvres() } else { job.manoeuvres.clone() };
-    let cases = compare_load_cases(&cases, &curves, &manoeuvres, job.realisations)?;
+    let full = crate::verification::full_vehicle::FullVehicle::load(&vehicle)?;
+    let cases = compare_load_cases(&full, &cases, &curves, &manoeuvres, job.realisations)?;
     let staged = crate::foundation::io::StagedDir::new(out)?;
     crate::report::verify::write_all(staged.path(), &job.vehicle, (&job.curves, &curves), &cases)?;
     staged.commit()?;

@@ -232,8 +232,14 @@ fn verify_compares_default_and_optimised_curves_and_writes_the_report() {
     let mut curves = CurvesFile { vehicle: "vehicles/van.toml".into(), ..Default::default() };
     curves.front = Some(AxleCurves::new("quarter", &v.spec.front, Scales { spring: 0.83, damper: 0.6 }, 2.0, 1.84));
     let files = [std::path::PathBuf::from("manoeuvres/ride.toml")];
-    let cases = ridelab::verification::procedure::compare::compare_load_cases(&[(None, v.clone())], &curves, &files, 1)
-        .unwrap();
+    let cases = ridelab::verification::procedure::compare::compare_load_cases(
+        &ridelab::verification::full_vehicle::FullVehicle::load(&v).unwrap(),
+        &[(None, v.clone())],
+        &curves,
+        &files,
+        1,
+    )
+    .unwrap();
     let c = &cases[0].comparisons;
     assert_eq!((cases.len(), c.len()), (1, 1));
     let (d, o) = (&c[0].default.metrics, &c[0].optimised.metrics);

@@ -89,7 +89,8 @@ fn base_design_normalises_to_the_weights_and_the_map_repeats_byte_for_byte() {
     let mut settings = TransferSettings::for_model(Model::Half);
     settings.rule.road_holding = RoadHolding::DynamicLoadCoefficient;
     let spec = MapSpec { axle: AxlePosition::Rear, centre: Scales::default(), half_span: (0.2, 0.4), n: 3, settings };
-    let run = || transfer_map(&cases, &optimum, &spec, &Progress::hidden()).expect("maps");
+    let full = ridelab::verification::full_vehicle::FullVehicle::load(&cases[0].vehicle).unwrap();
+    let run = || transfer_map(&full, &cases, &optimum, &spec, &Progress::hidden()).expect("maps");
     let a = run();
     // The grid is centred on the lumped optimum (the rear's 1, 1), which is the base design:
     // its objective is the sum of the three weights, exactly.

@@ -144,17 +144,16 @@ pub fn load_case_vehicles(vehicle: &Vehicle, names: &[String]) -> Result<Vec<(Op
 }
 
 /// [`compare`] in each load case of `cases` (from [`load_case_vehicles`], ESC set as the run
-/// asks), the optimised curves applied to the vehicle in that load; the URDF and the tyre file
-/// read once for all; the cases in parallel.
+/// asks), the optimised curves applied to the vehicle in that load, all sharing `full` (the
+/// URDF and the tyre file, read once by the caller); the cases in parallel.
 pub fn compare_load_cases(
+    full: &FullVehicle,
     cases: &[(Option<String>, Vehicle)],
     curves: &CurvesFile,
     manoeuvres: &[PathBuf],
     realisations: usize,
 ) -> Result<Vec<LoadCaseComparison>> {
     check_realisations(realisations)?;
-    let Some((_, first)) = cases.first() else { return Ok(Vec::new()) };
-    let full = FullVehicle::load(first)?;
     cases
         .par_iter()
         .map(|(load_case, v)| {

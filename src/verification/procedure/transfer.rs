@@ -263,8 +263,10 @@ pub struct MapSpec {
 /// the other at its optimum), combined over the cases. The lumped optimum is ranked on the map
 /// (evaluated as a cell when on the grid, separately otherwise). A design whose ride fails on
 /// some case gets an infinite objective and the reason; the base design failing is an error.
-/// `progress` counts the rides.
+/// `progress` counts the rides. `full` is the vehicle file's full-vehicle model (URDF, tyre),
+/// loaded once by the caller; each case's vehicle shares it.
 pub fn transfer_map(
+    full: &FullVehicle,
     cases: &[TransferCase],
     optimum: &Design,
     spec: &MapSpec,
@@ -294,8 +296,6 @@ pub fn transfer_map(
     let find = |s: Scales| designs.iter().position(|d| *d == s).expect("added above");
     let (lumped_at, base_at) = (find(lumped), find(Scales::default()));
     let roads: Vec<RideRoad> = cases.iter().map(|c| RideRoad::new(&c.vehicle, &c.road)).collect::<Result<_>>()?;
-    // The URDF and the tyre file read once for the whole map.
-    let full = FullVehicle::load(&cases[0].vehicle)?;
     let vehicles: Vec<FullVehicle> =
         cases.iter().map(|c| full.with_vehicle(c.vehicle.clone())).collect::<Result<_>>()?;
     let bar = progress.bar((designs.len() * cases.len()) as u64, &format!("{} map", axle.name()));
