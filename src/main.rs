@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     restore_default_sigpipe();
+    clean_up_on_signals();
     let args = match cli::Cli::try_parse() {
         Ok(args) => args,
         Err(e)
@@ -46,6 +47,33 @@ fn usage_line(text: &str) -> String {
         .filter(|l| !l.is_empty() && !l.starts_with("For more information"))
         .collect();
     ridelab::foundation::error::one_line(&kept.join(" "))
+}
+
+/// SIGINT and SIGTERM (Ctrl-C, a scheduler's kill) remove the staging directories of the run
+/// before the process exits with 128 + the signal, so an interrupted run leaves its `--out` as it
+/// was and nothing beside it. The signals are blocked in every thread (the mask is inherited by
+/// the threads started later) and taken by one waiting thread, where the clean-up is ordinary code.
+fn clean_up_on_signals() {
+    #[cfg(unix)]
+    // SAFETY: the sigset is initialised by sigemptyset before use; pthread_sigmask and sigwait are
+    // called with valid pointers, at start-up before any other thread exists.
+    unsafe {
+        let mut set: libc::sigset_t = std::mem::zeroed();
+        libc::sigemptyset(&mut set);
+        libc::sigaddset(&mut set, libc::SIGINT);
+        libc::sigaddset(&mut set, libc::SIGTERM);
+        if libc::pthread_sigmask(libc::SIG_BLOCK, &set, std::ptr::null_mut()) != 0 {
+            return;
+        }
+        std::thread::spawn(move || {
+            let mut sig: libc::c_int = 0;
+            if libc::sigwait(&set, &mut sig) == 0 {
+                ridelab::foundation::io::remove_active_staging();
+                eprintln!("error: interrupted by signal {sig}; the run's staging directory removed");
+                std::process::exit(128 + sig);
+            }
+        });
+    }
 }
 
 /// A closed pipe (`ridelab run ... | head`) ends the process quietly, as for any Unix filter,

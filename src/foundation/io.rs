@@ -44,7 +44,11 @@ pub fn write_text(path: &Path, text: &str) -> Result<()> {
     let mut partial = path.as_os_str().to_owned();
     partial.push(".partial");
     let partial = PathBuf::from(partial);
-    std::fs::write(&partial, text).map_err(|e| Error::write(path, e))?;
+    // A failed write (a full disk) leaves no `.partial` behind, nor does a failed rename.
+    std::fs::write(&partial, text).map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        Error::write(path, e)
+    })?;
     std::fs::rename(&partial, path).map_err(|e| {
         let _ = std::fs::remove_file(&partial);
         Error::write(path, e)
@@ -52,15 +56,52 @@ pub fn write_text(path: &Path, text: &str) -> Result<()> {
 }
 
 /// An output directory that holds a complete result or none: a command writes into a staging
-/// directory beside the target (`<out>.partial-<pid>`), and [`StagedDir::commit`] moves each of
-/// its entries into the target, replacing the entry of the same name (other files in the target
-/// are left alone). Dropped without a commit, after a failure midway, the staging directory is
-/// removed and the target is as it was.
+/// directory, and [`StagedDir::commit`] moves each of its entries into the target, replacing the
+/// entry of the same name (other files in the target are left alone). Dropped without a commit,
+/// after a failure midway, the staging directory is removed and the target is as it was.
+///
+/// The staging directory is inside the target when the target exists (`<out>/.partial-<pid>`),
+/// so every move is a rename on the target's own file system, also when `<out>` is a mount point
+/// or a symlink to another file system (containers and CI mount volumes there); beside it
+/// (`.<out>.partial-<pid>`) when the target does not exist yet. A staging directory of a process
+/// that no longer runs (killed, or the machine lost power) is removed by the next run that stages
+/// there; SIGINT and SIGTERM remove the running process's own ([`remove_active_staging`]).
 #[derive(Debug)]
 pub struct StagedDir {
     target: PathBuf,
     staging: PathBuf,
     committed: bool,
+}
+
+/// The staging directories of this process not yet committed or dropped, for the signal handler.
+static ACTIVE_STAGING: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Removes every staging directory this process has open (called on SIGINT or SIGTERM, before
+/// the process exits: what a run interrupted leaves behind is its target as it was).
+pub fn remove_active_staging() {
+    let dirs = ACTIVE_STAGING.lock().map(|d| d.clone()).unwrap_or_default();
+    for d in dirs {
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
+
+/// The process `pid` no longer runs (`kill(pid, 0)` fails with ESRCH).
+fn process_gone(pid: i32) -> bool {
+    // SAFETY: signal 0 only checks whether the process exists; it sends nothing.
+    let r = unsafe { libc::kill(pid, 0) };
+    r == -1 && std::io::Error::last_os_error().raw_os_error() == Some(libc::ESRCH)
+}
+
+/// Removes staging directories named `{prefix}<pid>` in `dir` whose process is gone.
+fn remove_stale_staging(dir: &Path, prefix: &str) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        let Some(pid) = name.strip_prefix(prefix).and_then(|p| p.parse::<i32>().ok()) else { continue };
+        if pid > 0 && pid as u32 != std::process::id() && process_gone(pid) && e.path().is_dir() {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
 }
 
 impl StagedDir {
@@ -71,9 +112,19 @@ impl StagedDir {
         }
         let name = target.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().to_string());
         let parent = target.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        let beside = format!(".{name}.partial-");
+        remove_stale_staging(parent, &beside);
+        let staging = if target.is_dir() {
+            remove_stale_staging(target, ".partial-");
+            target.join(format!(".partial-{}", std::process::id()))
+        } else {
+            parent.join(format!("{beside}{}", std::process::id()))
+        };
         let _ = std::fs::remove_dir_all(&staging);
         std::fs::create_dir_all(&staging).map_err(|e| Error::write(&staging, e))?;
+        if let Ok(mut a) = ACTIVE_STAGING.lock() {
+            a.push(staging.clone());
+        }
         Ok(StagedDir { target: target.to_path_buf(), staging, committed: false })
     }
 
@@ -97,7 +148,15 @@ impl StagedDir {
             std::fs::rename(entry.path(), &to).map_err(|e| Error::write(&to, e))?;
         }
         self.committed = true;
+        self.forget();
         std::fs::remove_dir_all(&self.staging).map_err(|e| Error::write(&self.staging, e))
+    }
+
+    /// Takes this staging directory off the signal handler's list.
+    fn forget(&self) {
+        if let Ok(mut a) = ACTIVE_STAGING.lock() {
+            a.retain(|d| d != &self.staging);
+        }
     }
 }
 
@@ -105,6 +164,7 @@ impl Drop for StagedDir {
     fn drop(&mut self) {
         if !self.committed {
             let _ = std::fs::remove_dir_all(&self.staging);
+            self.forget();
         }
     }
 }

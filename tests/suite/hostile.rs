@@ -430,3 +430,81 @@ fn a_van_sliding_off_the_side_of_the_pad_ends_its_run_as_off_road() {
         assert!((last[2].abs() - half_width).abs() < 0.1, "y = {} m at the end", last[2]);
     }
 }
+
+/// The pid of a process that has ended (and been reaped): no process runs under it now.
+fn dead_pid() -> u32 {
+    let mut c = std::process::Command::new("true").spawn().unwrap();
+    let pid = c.id();
+    c.wait().unwrap();
+    pid
+}
+
+#[test]
+fn a_staging_directory_of_a_dead_process_is_removed_by_the_next_run() {
+    // Issue 18 item 6: SIGKILL (or a power cut) leaves `.<out>.partial-<pid>` beside `--out`, or
+    // `<out>/.partial-<pid>` inside it; the next run that stages there removes it.
+    let dir = scratch("hostile", "stale");
+    let pid = dead_pid();
+    let (out, fresh) = (dir.join("out"), dir.join("fresh"));
+    std::fs::create_dir_all(&out).unwrap();
+    let inside = out.join(format!(".partial-{pid}"));
+    let beside = dir.join(format!(".fresh.partial-{pid}"));
+    for d in [&inside, &beside] {
+        std::fs::create_dir_all(d).unwrap();
+        std::fs::write(d.join("summary.json"), "half").unwrap();
+    }
+    for o in [&out, &fresh] {
+        ridelab_ok(&["run", "manoeuvres/step-steer.toml", "--out", s(o), "--no-recording"]);
+    }
+    assert!(!inside.exists() && !beside.exists(), "stale staging removed");
+    assert!(out.join("summary.json").exists() && fresh.join("summary.json").exists());
+}
+
+#[test]
+fn sigterm_while_writing_leaves_no_staging_directory_behind() {
+    // Issue 18 item 6, with a real signal: SIGTERM as soon as the staging directory appears.
+    let dir = scratch("hostile", "sigterm");
+    let out = dir.join("out");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .args(["run", "manoeuvres/sine-with-dwell.toml", "--out", s(&out)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let staging = dir.join(format!(".out.partial-{}", child.id()));
+    let start = std::time::Instant::now();
+    while !staging.exists() {
+        assert!(start.elapsed().as_secs() < 120, "no staging directory appeared");
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before it staged");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    // SAFETY: sends SIGTERM to the child we spawned.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGTERM) }, 0);
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(128 + libc::SIGTERM), "{o:?}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("interrupted by signal 15"), "{err}");
+    assert!(!staging.exists() && !out.exists(), "nothing left behind, nothing half-written");
+}
+
+#[test]
+fn an_output_directory_that_is_a_mount_point_is_written() {
+    // Issue 18 item 8: `--out` a mount point of another file system (a tmpfs mounted there, as
+    // a container or CI volume is): the staging directory is inside it, so the commit renames on
+    // one file system (it failed with "Invalid cross-device link"). Needs root, as CI has.
+    let dir = scratch("hostile", "mount");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let mount = std::process::Command::new("mount").args(["-t", "tmpfs", "-o", "size=64m", "tmpfs", s(&out)]).status();
+    assert!(mount.is_ok_and(|m| m.success()), "mounting a tmpfs needs root (CI runs as root)");
+    let o = ridelab(&["run", "manoeuvres/step-steer.toml", "--out", s(&out), "--no-recording"]);
+    let written = out.join("summary.json").exists();
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().contains("partial"))
+        .collect();
+    let _ = std::process::Command::new("umount").arg(s(&out)).status();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(written && leftovers.is_empty(), "{leftovers:?}");
+}
