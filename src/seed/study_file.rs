@@ -10,7 +10,7 @@
 
 use super::objective::{CaseInput, Combination, Constraints, Model, Objective, Problem, RoadHolding};
 use crate::foundation::error::{Error, InFile, Result, check_positive, check_range};
-use crate::foundation::road::{Profile, RoadSpec, Spectrum};
+use crate::foundation::road::{MAX_SAMPLES, Profile, RoadSpec, Spectrum};
 use crate::foundation::vehicle::{AxlePosition, Vehicle};
 use crate::seed::lumped::Integrator;
 use serde::{Deserialize, Serialize};
@@ -426,6 +426,28 @@ impl Study {
                     format!("{l} m is shorter than the {need} m driven in the longest run"),
                 ));
             }
+        }
+        // Every road as it will be synthesised, each under its own index: the problems below
+        // see only the first case's road, and a bad later one would reach
+        // `Profile::synthesize` unchecked.
+        for ri in 0..self.spec.road.len() {
+            let spec = self.road_spec(ri, 0);
+            let prefix = format!("road[{ri}]");
+            let samples = spec.length_m / spec.dx_m + 1.0;
+            if self.spec.road[ri].length_m.is_some() && samples > MAX_SAMPLES {
+                // The file set the length (dx_m may be its default): name the key it wrote.
+                return Err(Error::invalid(
+                    format!("{prefix}.length_m"),
+                    format!(
+                        "{} m at {} m spacing (dx_m) is {:.0} samples, above the limit of {MAX_SAMPLES:.0}; the longest run drives {} m: give a shorter road",
+                        spec.length_m,
+                        spec.dx_m,
+                        samples.floor(),
+                        self.needed_road_m()
+                    ),
+                ));
+            }
+            spec.validate(&prefix)?;
         }
         for model in [Model::Quarter, Model::Half] {
             self.problem(model).validate()?;

@@ -430,3 +430,64 @@ fn a_van_sliding_off_the_side_of_the_pad_ends_its_run_as_off_road() {
         assert!((last[2].abs() - half_width).abs() < 0.1, "y = {} m at the end", last[2]);
     }
 }
+
+/// The small study S of issue 18 (one speed, `realisations = 1`, `duration_s = 3`, `grid_n = 3`)
+/// in `dir/name`, on the shipped van, with `top` among its top-level keys and `roads` as its
+/// `[[road]]` tables.
+fn small_study(dir: &Path, name: &str, top: &str, roads: &str) -> PathBuf {
+    let van = std::fs::canonicalize("vehicles/van.toml").unwrap();
+    let text = format!(
+        "name = \"S\"\nvehicle = {:?}\nrealisations = 1\nseed = 1\nduration_s = 3.0\ntransient_s = 1.0\ngrid_n = 3\n{top}\n{roads}\n[[speed]]\nkmh = 50.0\n",
+        van.display().to_string()
+    );
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const GOOD_ROAD: &str = "[[road]]\nspectrum = { type = \"iso8608\", class = \"B\" }\n";
+
+#[test]
+fn every_road_of_a_study_is_checked_under_its_own_index() {
+    // Only the first case's road used to be validated: a bad second one panicked in
+    // Profile::synthesize (exit 101); a length of 1e12 m was blamed on `road.dx_m`.
+    let dir = scratch("hostile", "roads");
+    let out = dir.join("out");
+    let cases: &[(&str, &str, &[&str])] = &[
+        ("c.toml", "spectrum = { type = \"robson\", c = nan, waviness = 2.5 }", &["road[1].spectrum.c", "finite"]),
+        (
+            "gd.toml",
+            "spectrum = { type = \"iso8608_value\", gd_n0_m3 = 0.0, waviness = 2.0 }",
+            &["road[1].spectrum.gd_n0_m3", "> 0"],
+        ),
+        (
+            "w.toml",
+            "spectrum = { type = \"robson\", c = 250e-8, waviness = inf }",
+            &["road[1].spectrum.waviness", "(0, 10]"],
+        ),
+        (
+            "long.toml",
+            "spectrum = { type = \"iso8608\", class = \"C\" }\nlength_m = 1e12",
+            &["road[1].length_m", "limit of 20000000", "shorter road"],
+        ),
+        (
+            "3e6.toml",
+            "spectrum = { type = \"iso8608\", class = \"C\" }\nlength_m = 3e6",
+            &["road[1].length_m", "150000001 samples"],
+        ),
+    ];
+    for (name, road, needles) in cases {
+        let f = small_study(&dir, name, "", &format!("{GOOD_ROAD}\n[[road]]\n{road}\n"));
+        let r = ridelab(&["study", "--study", s(&f), "--out", s(&out)]);
+        let mut needles = needles.to_vec();
+        needles.push(name);
+        fails_with(&r, &needles);
+        assert!(!String::from_utf8_lossy(&r.stderr).contains("dx_m:"), "{name}: names a key the file does not set");
+        assert!(!out.exists(), "{name}: nothing may be written");
+    }
+    // The first road under its index too, not as the problem's `road`.
+    let f = small_study(&dir, "first.toml", "", &format!("{GOOD_ROAD}length_m = 1e12\n"));
+    let r = ridelab(&["study", "--study", s(&f), "--out", s(&out)]);
+    fails_with(&r, &["first.toml", "road[0].length_m"]);
+    assert!(!out.exists());
+}
