@@ -135,6 +135,39 @@ fn toml_error(path: &Path, text: &str, key: &str, e: &toml::de::Error) -> Error 
     Error::input(path, key, format!("{}{line}", e.message()))
 }
 
+/// Deserialises a fixed-size array `[T; N]` from a TOML array of exactly `N` values
+/// (`#[serde(deserialize_with = "exact_array")]`). serde's own `[T; N]` and tuple impls stop
+/// after `N` elements, and the TOML reader drops the rest without a word: `[0.5, 2, 7]` for a
+/// pair of bounds would read as `[0.5, 2]`. Any other length is the error `give N values, got M`.
+pub fn exact_array<'de, D, T, const N: usize>(d: D) -> std::result::Result<[T; N], D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::Deserialize<'de>,
+{
+    let values: Vec<T> = serde::Deserialize::deserialize(d)?;
+    let n = values.len();
+    values.try_into().map_err(|_| serde::de::Error::custom(format!("give {N} values, got {n}")))
+}
+
+/// [`exact_array`] of an optional field (with `#[serde(default)]`).
+pub fn exact_array_opt<'de, D, T, const N: usize>(d: D) -> std::result::Result<Option<[T; N]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::Deserialize<'de>,
+{
+    exact_array(d).map(Some)
+}
+
+/// [`exact_array`] of a pair `(T, T)`, such as `[lo, hi]` bounds.
+pub fn exact_pair<'de, D, T>(d: D) -> std::result::Result<(T, T), D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::Deserialize<'de>,
+{
+    let [a, b] = exact_array::<D, T, 2>(d)?;
+    Ok((a, b))
+}
+
 /// A numeric CSV table: a header row of column names and rows of finite numbers.
 #[derive(Debug, Clone)]
 pub struct Table {

@@ -133,16 +133,16 @@ pub struct StudySpec {
     #[serde(default)]
     pub combine: Combination,
     /// Weights (w1, w2, w3) of eqs 21-22 (default 1, 1, 1).
-    #[serde(default = "default_weights")]
+    #[serde(default = "default_weights", deserialize_with = "crate::foundation::io::exact_array")]
     pub weights: [f64; 3],
     /// Road-holding index weighted by w2 (default the seed's `tyre_force_range`).
     #[serde(default)]
     pub road_holding: RoadHolding,
     /// Spring-scale bounds (default [0.5, 2]).
-    #[serde(default = "default_spring_bounds")]
+    #[serde(default = "default_spring_bounds", deserialize_with = "crate::foundation::io::exact_pair")]
     pub spring_bounds: (f64, f64),
     /// Damper-scale bounds (default [0.3, 3]).
-    #[serde(default = "default_damper_bounds")]
+    #[serde(default = "default_damper_bounds", deserialize_with = "crate::foundation::io::exact_pair")]
     pub damper_bounds: (f64, f64),
     /// Manufacturability constraints.
     #[serde(default)]

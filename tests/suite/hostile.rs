@@ -491,3 +491,45 @@ fn every_road_of_a_study_is_checked_under_its_own_index() {
     fails_with(&r, &["first.toml", "road[0].length_m"]);
     assert!(!out.exists());
 }
+
+#[test]
+fn arrays_of_the_wrong_length_are_refused_not_cut() {
+    // serde reads [f64; N] and (f64, f64) from the first N values and the TOML reader drops the
+    // rest: `weights = [1, 1, 1, 5]` ran as [1, 1, 1].
+    let dir = scratch("hostile", "arrays");
+    let out = dir.join("out");
+    for (name, top, key, reason) in [
+        ("w4.toml", "weights = [1.0, 1.0, 1.0, 5.0]", "weights", "give 3 values, got 4"),
+        ("w2.toml", "weights = [1.0, 1.0]", "weights", "give 3 values, got 2"),
+        ("sb3.toml", "spring_bounds = [0.5, 2.0, 3.0]", "spring_bounds", "give 2 values, got 3"),
+        ("db1.toml", "damper_bounds = [0.3]", "damper_bounds", "give 2 values, got 1"),
+    ] {
+        let f = small_study(&dir, name, top, GOOD_ROAD);
+        fails_with(&ridelab(&["study", "--study", s(&f), "--out", s(&out)]), &[name, key, reason]);
+        assert!(!out.exists(), "{name}: nothing may be written");
+    }
+    // The arrays that are right still read.
+    let ok = small_study(&dir, "ok.toml", "weights = [1.0, 1.0, 0.0]\nspring_bounds = [0.5, 2.0]", GOOD_ROAD);
+    let study = ridelab::seed::study_file::Study::load(&ok, None).unwrap();
+    assert_eq!((study.spec.weights, study.spec.spring_bounds), ([1.0, 1.0, 0.0], (0.5, 2.0)));
+    let v = vehicles_in(&dir);
+    for (name, from, to, key, reason) in [
+        (
+            "abs3.toml",
+            "abs_slip_band = [0.08, 0.18]",
+            "abs_slip_band = [0.08, 0.18, 0.5]",
+            "full_vehicle.brake_control.abs_slip_band",
+            "give 2 values, got 3",
+        ),
+        (
+            "inertia4.toml",
+            "payload_inertia_kg_m2 = [85.1, 199.4, 266.3]",
+            "payload_inertia_kg_m2 = [85.1, 199.4, 266.3, 1e9]",
+            "load_case[1].payload_inertia_kg_m2",
+            "give 3 values, got 4",
+        ),
+    ] {
+        let p = edited_copy(&v, "vehicles/van.toml", name, from, to);
+        fails_with(&ridelab(&["inspect", "--vehicle", s(&p)]), &[name, key, reason]);
+    }
+}

@@ -106,6 +106,7 @@ pub struct BrakeControlSpec {
     pub abs: bool,
     /// ABS target band of braking slip `[low, high]`, `0 < low < high < 1`: released above
     /// `high`, held between, built below `low`.
+    #[serde(deserialize_with = "crate::foundation::io::exact_array")]
     pub abs_slip_band: [f64; 2],
     /// Wheel speed below which ABS stands aside (m/s).
     pub abs_min_speed_m_s: f64,

@@ -50,7 +50,7 @@ pub struct LoadCaseSpec {
     pub payload_cg_height_m: f64,
     /// Payload inertia about its own centre of gravity, [Ixx, Iyy, Izz] (kg m^2); absent: a point
     /// mass.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::foundation::io::exact_array_opt")]
     pub payload_inertia_kg_m2: Option<[f64; 3]>,
 }
 
