@@ -20,10 +20,15 @@ pub fn terminal_lines(r: &Inspection) -> Vec<String> {
             mm(l.static_compression_m),
             mm(l.reference_static_compression_m)
         ));
+        // A strut without a bump stop has no travel to one (infinite): say so, not "inf mm".
+        let travel = |x: [f64; 2]| {
+            let one = |v: f64| if v.is_finite() { format!("{:.1} mm", 1e3 * v) } else { "none (no bump stop)".into() };
+            format!("front {}, rear {}", one(x[0]), one(x[1]))
+        };
         out.push(format!(
             "  travel to bump stop       {} (as written: {})",
-            mm(l.travel_to_bump_m),
-            mm(l.reference_travel_to_bump_m)
+            travel(l.travel_to_bump_m),
+            travel(l.reference_travel_to_bump_m)
         ));
     }
     out.push(format!("static wheel loads (N)      {}", CORNERS.join("       ")));

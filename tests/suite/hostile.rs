@@ -533,3 +533,74 @@ fn arrays_of_the_wrong_length_are_refused_not_cut() {
         fails_with(&ridelab(&["inspect", "--vehicle", s(&p)]), &[name, key, reason]);
     }
 }
+
+#[test]
+fn a_payload_the_statics_cannot_carry_is_refused_naming_its_key() {
+    let dir = scratch("hostile", "payload");
+    let v = vehicles_in(&dir);
+    // An inertia no payload inside the body can have (it printed "pitch NaN Hz").
+    let huge = edited_copy(
+        &v,
+        "vehicles/van.toml",
+        "huge.toml",
+        "payload_inertia_kg_m2 = [85.1, 199.4, 266.3]",
+        "payload_inertia_kg_m2 = [85.1, 1e30, 266.3]",
+    );
+    fails_with(
+        &ridelab(&["inspect", "--vehicle", s(&huge), "--load-case", "half payload"]),
+        &["huge.toml", "load_case[1].payload_inertia_kg_m2", "Iyy = 1000000000000000000000000000000", "m d^2"],
+    );
+    // The bound by hand: 480.55 kg, d^2 = 4.569^2 + 1.844^2 + (2 x 0.8045)^2 = 26.851... m^2.
+    let d2: f64 = 4.569f64.powi(2) + 1.844f64.powi(2) + (2.0 * 0.8045f64).powi(2);
+    let bound = format!("{:.1} kg m^2", 480.55 * d2);
+    let over = edited_copy(
+        &v,
+        "vehicles/van.toml",
+        "over.toml",
+        "payload_inertia_kg_m2 = [85.1, 199.4, 266.3]",
+        &format!("payload_inertia_kg_m2 = [85.1, {}, {}]", 480.55 * d2 * 1.01, 480.55 * d2),
+    );
+    fails_with(&ridelab(&["inspect", "--vehicle", s(&over), "--load-case", "half payload"]), &["over.toml", &bound]);
+    // Moments no body has: I_zz above I_xx + I_yy.
+    let triangle = edited_copy(
+        &v,
+        "vehicles/van.toml",
+        "triangle.toml",
+        "payload_inertia_kg_m2 = [85.1, 199.4, 266.3]",
+        "payload_inertia_kg_m2 = [10.0, 10.0, 30.0]",
+    );
+    fails_with(
+        &ridelab(&["inspect", "--vehicle", s(&triangle), "--load-case", "half payload"]),
+        &["triangle.toml", "load_case[1].payload_inertia_kg_m2", "sum of the other two"],
+    );
+    // 5 t on a van without ratings or bump stops, with linear springs: behind the rear axle it
+    // lifts the front axle (it printed negative loads, "inf mm" and "NaN Hz" with exit 0).
+    let text = std::fs::read_to_string("vehicles/van.toml").unwrap();
+    let cut = |t: &str, from: &str, to: &str| {
+        let (a, b) = (t.find(from).unwrap(), t.find(to).unwrap());
+        format!("{}{}", &t[..a], &t[b..])
+    };
+    let mut t = cut(&text, "[ratings]", "# Load cases");
+    t = cut(&t, "[front.bump_stop]", "[front.rebound_stop]");
+    t = cut(&t, "[rear.bump_stop]", "[rear.rebound_stop]");
+    let t = t
+        .replace(
+            "type = \"table\"\ncompression_m = [0.0, 0.05, 0.10, 0.15, 0.20]\nforce_n = [0.0, 1955.0, 3910.0, 6660.0, 10660.0]",
+            "type = \"linear\"\nrate_n_per_m = 39100.0",
+        )
+        .replace("payload_kg = 886.1", "payload_kg = 5000.0");
+    assert!(!t.contains("bump_stop]") && !t.contains("[ratings]") && t.contains("payload_kg = 5000.0"));
+    let tipped = v.join("tipped.toml");
+    std::fs::write(&tipped, t.replace("payload_x_m = 1.4815", "payload_x_m = 3.5")).unwrap();
+    fails_with(
+        &ridelab(&["inspect", "--vehicle", s(&tipped), "--load-case", "full payload"]),
+        &["tipped.toml", "load_case[2].payload_x_m", "leaves the front axle a sprung load of -", "tips"],
+    );
+    // Between the axles it stands; a strut without a bump stop says so, not "inf mm".
+    let heavy = v.join("heavy.toml");
+    std::fs::write(&heavy, &t).unwrap();
+    let o = ridelab_ok(&["inspect", "--vehicle", s(&heavy), "--load-case", "full payload"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("travel to bump stop       front none (no bump stop)"), "{text}");
+    assert!(!text.contains("inf") && !text.contains("NaN"), "{text}");
+}

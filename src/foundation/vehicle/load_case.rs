@@ -242,6 +242,32 @@ impl Vehicle {
                 why("each inertia must be finite and >= 0".into()),
             ));
         }
+        // A physical bound: every mass element of the payload lies inside the body, within
+        // d = sqrt(L^2 + W^2 + (2 h_cg)^2) (the body's length and width, and the height bound
+        // of payload_cg_height_m) of any axis through the payload's centre of gravity, so each
+        // moment is at most m_p d^2. And the moments about three orthogonal axes obey the
+        // triangle inequality, I_xx + I_yy - I_zz = 2 sum(m z^2) >= 0 (and its permutations).
+        let d2 = g.length_m.powi(2) + g.width_m.powi(2) + (2.0 * g.sprung_cg_height_m).powi(2);
+        let i_max = m_p * d2;
+        if let Some((axis, v)) = ["Ixx", "Iyy", "Izz"].iter().zip(inertia_p).find(|(_, v)| *v > i_max) {
+            return Err(Error::invalid(
+                key("payload_inertia_kg_m2"),
+                why(format!(
+                    "{axis} = {v} kg m^2 exceeds what a {m_p} kg payload inside the body can have: m d^2 = {i_max:.1} kg m^2 (d = {:.3} m, the diagonal of length_m, width_m and twice sprung_cg_height_m)",
+                    d2.sqrt()
+                )),
+            ));
+        }
+        let [ixx, iyy, izz] = inertia_p;
+        let tolerance = 1e-9 * (ixx + iyy + izz);
+        if ixx + iyy < izz - tolerance || iyy + izz < ixx - tolerance || izz + ixx < iyy - tolerance {
+            return Err(Error::invalid(
+                key("payload_inertia_kg_m2"),
+                why(format!(
+                    "[{ixx}, {iyy}, {izz}] kg m^2: no body has these moments, each must be at most the sum of the other two (I_xx + I_yy - I_zz = 2 sum m z^2 >= 0)"
+                )),
+            ));
+        }
         // Combined sprung mass, centre of gravity and inertias (reference chassis frame: origin
         // at the reference sprung CoG, x forward, z up).
         let p = [g.cg_to_front_axle_m - x_p, case.payload_y_m, h_p - g.sprung_cg_height_m];
@@ -271,6 +297,21 @@ impl Vehicle {
         };
         let loaded = Vehicle { path: self.path.clone(), spec, front, rear, load_case: Some(applied) };
         loaded.check_within_ratings(&key("payload_kg"), &format!("case \"{}\"", case.name))?;
+        // Statics (moment balance about the axles): a payload far enough beyond one axle lifts
+        // the other off the road; every later number (compressions, frequencies, cornering
+        // stiffness) would be negative, infinite or NaN.
+        for ((name, other), share) in
+            [("front", "rear"), ("rear", "front")].iter().zip([loaded.front.sprung_mass_kg, loaded.rear.sprung_mass_kg])
+        {
+            if !(share.is_finite() && share > 0.0) {
+                return Err(Error::invalid(
+                    key("payload_x_m"),
+                    why(format!(
+                        "{m_p} kg at {x_p} m behind the front axle leaves the {name} axle a sprung load of {share:.1} kg: the vehicle tips about its {other} axle"
+                    )),
+                ));
+            }
+        }
         for (name, axle) in [("front", &loaded.front), ("rear", &loaded.rear)] {
             let load = axle.corner_sprung_load_n();
             let x = axle.strut.spring.compression_for_force_m(load);
@@ -284,6 +325,12 @@ impl Vehicle {
                         1e3 * x,
                         1e3 * b.contact_compression_m
                     )),
+                ));
+            }
+            if !x.is_finite() {
+                return Err(Error::invalid(
+                    key("payload_kg"),
+                    why(format!("the {name} spring's static compression under {load:.0} N a corner is {x} m")),
                 ));
             }
             if let Spring::Table(t) = &axle.strut.spring
