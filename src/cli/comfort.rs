@@ -28,7 +28,20 @@ pub fn run(a: Args) -> Result<()> {
     if accel.len() < 16 {
         return Err(Error::input(&a.accel, "rows", format!("{} samples are too few (need 16 or more)", accel.len())));
     }
-    let r = assess(weighting, accel, 1.0 / dt);
+    let fs = 1.0 / dt;
+    let need = weighting.min_sample_rate_hz();
+    if fs < need {
+        let (lo, hi) = weighting.band_hz();
+        return Err(Error::input(
+            &a.accel,
+            "t_s",
+            format!(
+                "a step of {dt} s samples at {fs} Hz, below the {need} Hz that {} needs: ISO 2631-1 weights {lo} to {hi} Hz, so sample at twice {hi} Hz or faster",
+                weighting.name()
+            ),
+        ));
+    }
+    let r = assess(weighting, accel, fs);
     if ![r.a_w, r.a_rms, r.vdv, r.crest_factor].iter().all(|x| x.is_finite()) {
         let peak = accel.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
         return Err(Error::input(

@@ -143,7 +143,7 @@ fn comfort_and_steering_inputs_out_of_range_are_errors_not_inf_or_nan() {
     let dir = scratch("hostile", "ranges");
     let csv = dir.join("huge.csv");
     let rows: String =
-        (0..64).map(|i| format!("{},{}\n", i as f64 * 0.01, if i % 2 == 0 { 1e160 } else { -1e160 })).collect();
+        (0..64).map(|i| format!("{},{}\n", i as f64 * 0.001, if i % 2 == 0 { 1e160 } else { -1e160 })).collect();
     std::fs::write(&csv, format!("t_s,a_m_s2\n{rows}")).unwrap();
     fails_with(&ridelab(&["comfort", s(&csv), "--weighting", "wk"]), &["huge.csv", "a_m_s2", "overflow"]);
     let m = manoeuvres_in(&dir);
@@ -242,7 +242,7 @@ fn curves_for_another_vehicle_swapped_edited_or_of_the_wrong_model_are_refused()
 fn a_bom_in_a_csv_header_is_not_part_of_the_column_name() {
     let dir = scratch("hostile", "bom");
     let csv = dir.join("bom.csv");
-    let rows: String = (0..64).map(|i| format!("{},{}\n", i as f64 * 0.01, (i as f64 * 0.6).sin())).collect();
+    let rows: String = (0..64).map(|i| format!("{},{}\n", i as f64 * 0.001, (i as f64 * 0.6).sin())).collect();
     std::fs::write(&csv, format!("\u{feff}t_s,a_m_s2\n{rows}")).unwrap();
     ridelab_ok(&["comfort", s(&csv), "--weighting", "wk"]);
 }
@@ -603,4 +603,26 @@ fn a_payload_the_statics_cannot_carry_is_refused_naming_its_key() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("travel to bump stop       front none (no bump stop)"), "{text}");
     assert!(!text.contains("inf") && !text.contains("NaN"), "{text}");
+}
+
+#[test]
+fn comfort_below_the_sample_rate_of_the_weighting_band_is_refused() {
+    // 1e300 s steps printed a_w 0 and "not uncomfortable".
+    let dir = scratch("hostile", "rate");
+    let write = |name: &str, dt: f64| {
+        let rows: String = (0..64).map(|i| format!("{:e},{}\n", i as f64 * dt, (i as f64 * 0.7).sin())).collect();
+        let p = dir.join(name);
+        std::fs::write(&p, format!("t_s,a_m_s2\n{rows}")).unwrap();
+        p
+    };
+    let slow = write("slow.csv", 1e300);
+    fails_with(&ridelab(&["comfort", s(&slow)]), &["slow.csv", "t_s", "below the 160 Hz", "0.5 to 80 Hz"]);
+    // 100 Hz sees only the band up to 50 Hz: refused for Wk and Wd, enough for Wf (0.1-0.5 Hz).
+    let hundred = write("hundred.csv", 0.01);
+    fails_with(&ridelab(&["comfort", s(&hundred), "--weighting", "wd"]), &["hundred.csv", "t_s", "160 Hz"]);
+    ridelab_ok(&["comfort", s(&hundred), "--weighting", "wf"]);
+    let half = write("half.csv", 4.0);
+    fails_with(&ridelab(&["comfort", s(&half), "--weighting", "wf"]), &["half.csv", "t_s", "below the 1 Hz"]);
+    // Exactly twice the top of the band is enough.
+    ridelab_ok(&["comfort", s(&write("ok.csv", 1.0 / 160.0)), "--weighting", "wk"]);
 }

@@ -50,6 +50,22 @@ impl Weighting {
         }
     }
 
+    /// The frequency range the weighting evaluates (Hz): 0.5 to 80 Hz for health, comfort and
+    /// perception (`Wk`, `Wd`), 0.1 to 0.5 Hz for motion sickness (`Wf`) (ISO 2631-1:1997
+    /// clauses 7 and 8 for health and comfort, clause 9 for motion sickness).
+    pub fn band_hz(&self) -> (f64, f64) {
+        match self {
+            Weighting::Wk | Weighting::Wd => (0.5, 80.0),
+            Weighting::Wf => (0.1, 0.5),
+        }
+    }
+
+    /// The least sample rate (Hz) that resolves the whole band: twice its top (Nyquist), 160 Hz
+    /// for `Wk` and `Wd`, 1 Hz for `Wf`. Below it the weighting sees only part of the band.
+    pub fn min_sample_rate_hz(&self) -> f64 {
+        2.0 * self.band_hz().1
+    }
+
     /// The stage parameters of ISO 2631-1:1997 Table A.2.
     fn parameters(self) -> Parameters {
         match self {
