@@ -626,3 +626,52 @@ fn comfort_below_the_sample_rate_of_the_weighting_band_is_refused() {
     // Exactly twice the top of the band is enough.
     ridelab_ok(&["comfort", s(&write("ok.csv", 1.0 / 160.0)), "--weighting", "wk"]);
 }
+
+#[test]
+fn absurd_tir_values_are_refused_with_the_file_and_key() {
+    let text = std::fs::read_to_string("vehicles/tyres/van-pacejka2006.tir").unwrap();
+    let edit = |key: &str, value: &str| -> String {
+        text.lines()
+            .map(|l| {
+                if l.split('=').next().is_some_and(|k| k.trim() == key) {
+                    format!("{key} = {value}\n")
+                } else {
+                    format!("{l}\n")
+                }
+            })
+            .collect()
+    };
+    for (key, value, needles) in [
+        ("LMUY", "1e6", &["SCALING_COEFFICIENTS.LMUY", "[0.001, 1000]"][..]),
+        ("LFZO", "1e-9", &["SCALING_COEFFICIENTS.LFZO", "[0.001, 1000]"]),
+        ("LKX", "1e-300", &["SCALING_COEFFICIENTS.LKX", "[0.001, 1000]"]),
+        ("LHX", "-1", &["SCALING_COEFFICIENTS.LHX", "0 (its term off)"]),
+        ("PKY1", "-1e308", &["LATERAL_COEFFICIENTS.PKY1", "[0.1, 1000]"]),
+        ("PKY1", "-1e4", &["LATERAL_COEFFICIENTS.PKY1", "[0.1, 1000]"]),
+        ("PKX1", "1e5", &["LONGITUDINAL_COEFFICIENTS.PKX1", "[0.1, 1000]"]),
+        ("PDX1", "300", &["LONGITUDINAL_COEFFICIENTS.PDX1", "[0.05, 5]"]),
+        ("PDY1", "0", &["LATERAL_COEFFICIENTS.PDY1", "[0.05, 5]"]),
+        ("PCY1", "3", &["LATERAL_COEFFICIENTS.PCY1", "(0, 2]"]),
+    ] {
+        let edited = edit(key, value);
+        assert_ne!(edited, text, "{key} edited");
+        let e = ridelab::verification::tyre::parse_tir(Path::new("absurd.tir"), &edited).unwrap_err().to_string();
+        assert!(e.starts_with("absurd.tir: ") && !e.contains('\n'), "{key} = {value}: {e}");
+        for n in needles {
+            assert!(e.contains(n), "{key} = {value}: `{n}` missing from {e}");
+        }
+    }
+    // Zero still switches a term off, and every shipped file is accepted.
+    ridelab::verification::tyre::parse_tir(Path::new("lhx0.tir"), &edit("LHX", "0")).unwrap();
+    for f in ["vehicles/tyres/van-pacejka2006.tir", "vehicles/tyres/commonroad.tir", "vehicles/tyres/205-60R15.tir"] {
+        ridelab::verification::tyre::read_tir(Path::new(f)).unwrap();
+    }
+    // End to end: the vehicle's check names the .tir file.
+    let dir = scratch("hostile", "tir");
+    let v = vehicles_in(&dir);
+    std::fs::write(v.join("tyres/van-pacejka2006.tir"), edit("LMUY", "1e6")).unwrap();
+    fails_with(
+        &ridelab(&["check", "manoeuvres/ride.toml", "--vehicle", s(&v.join("van.toml"))]),
+        &["van-pacejka2006.tir", "SCALING_COEFFICIENTS.LMUY"],
+    );
+}

@@ -9,9 +9,14 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 impl MagicFormula {
-    /// Checks the parameters: positive F_z0, R_0, relaxation lengths, VXLOW, LFZO, PCX1, PCY1 and
-    /// PKY2, finite coefficients, and ISO signs: `K_x(F_z0) > 0`, `K_yα(F_z0) < 0`. Keys are the
-    /// `.tir` names ([`Error::Invalid`]: the reader names the file).
+    /// Checks the parameters: positive F_z0, R_0, relaxation lengths, VXLOW and PKY2, finite
+    /// coefficients, and ISO signs: `K_x(F_z0) > 0`, `K_yα(F_z0) < 0`. Ranges: every scaling
+    /// factor in [`SCALING_RANGE`] (those that may switch a term off also 0); the shape factors
+    /// PCX1, PCY1 in (0, 2] (in `D sin(C atan(B x))` the force at full sliding, `D sin(C π/2)`,
+    /// turns against the slip for C > 2); the friction `|μ(F_z0)|` = `|PDX1| λ_μx`, `|PDY1| λ_μy` in
+    /// [`FRICTION_RANGE`]; the stiffnesses per load `K_x(F_z0) / F'_z0` and
+    /// `|K_yα(F_z0)| / F'_z0` in [`STIFFNESS_PER_LOAD_RANGE`] (per unit slip, per rad). Keys are
+    /// the `.tir` names ([`Error::Invalid`]: the reader names the file).
     pub fn validate(&self) -> Result<()> {
         // Scaling factors multiply a coefficient: those of a load, friction, stiffness, shape or
         // curvature must be > 0 (a negative one flips a sign convention, which the ISO checks
@@ -37,17 +42,29 @@ impl MagicFormula {
             ("LYKA", self.lyka, false),
             ("LVYKA", self.lvyka, false),
         ];
+        let [lo, hi] = SCALING_RANGE;
         for (key, value, strictly_positive) in factors {
             let key = format!("SCALING_COEFFICIENTS.{key}");
             if strictly_positive {
-                check_positive(&key, value)?;
-            } else if value < 0.0 {
-                let reason = format!("a scaling factor must be >= 0 (0 switches its term off), got {value}");
+                if !(value.is_finite() && (lo..=hi).contains(&value)) {
+                    let reason = format!("a scaling factor must lie in [{lo}, {hi}], got {value}");
+                    return Err(Error::invalid(key, reason));
+                }
+            } else if !(value == 0.0 || (lo..=hi).contains(&value)) {
+                let reason = format!("a scaling factor must be 0 (its term off) or lie in [{lo}, {hi}], got {value}");
                 return Err(Error::invalid(key, reason));
             }
         }
-        check_positive("LONGITUDINAL_COEFFICIENTS.PCX1", self.pcx1)?;
-        check_positive("LATERAL_COEFFICIENTS.PCY1", self.pcy1)?;
+        for (key, c) in [("LONGITUDINAL_COEFFICIENTS.PCX1", self.pcx1), ("LATERAL_COEFFICIENTS.PCY1", self.pcy1)] {
+            if !(c.is_finite() && c > 0.0 && c <= 2.0) {
+                return Err(Error::invalid(
+                    key,
+                    format!(
+                        "the shape factor C must lie in (0, 2], got {c}: above 2 the force at full sliding, D sin(C pi/2), has the wrong sign"
+                    ),
+                ));
+            }
+        }
         check_positive("LATERAL_COEFFICIENTS.PKY2", self.pky2)?;
         check_positive("VERTICAL.FNOMIN", self.fz0_n)?;
         check_positive("DIMENSION.UNLOADED_RADIUS", self.unloaded_radius_m)?;
@@ -57,6 +74,21 @@ impl MagicFormula {
         for (section, key, value, _) in self.coefficients() {
             if !value.is_finite() {
                 return Err(Error::invalid(format!("{section}.{key}"), format!("must be finite, got {value}")));
+            }
+        }
+        let [lo, hi] = FRICTION_RANGE;
+        for (key, d1, scale) in [
+            ("LONGITUDINAL_COEFFICIENTS.PDX1", self.pdx1, self.lmux),
+            ("LATERAL_COEFFICIENTS.PDY1", self.pdy1, self.lmuy),
+        ] {
+            let mu = (d1 * scale).abs();
+            if !(lo..=hi).contains(&mu) {
+                return Err(Error::invalid(
+                    key,
+                    format!(
+                        "the friction coefficient at FNOMIN, |{d1}| x {scale} = {mu}, must lie in [{lo}, {hi}] (no tyre grips with less or more)"
+                    ),
+                ));
             }
         }
         let fz0 = self.fz0_n * self.lfzo;
@@ -78,6 +110,21 @@ impl MagicFormula {
                      so this file seems to use another sign convention"
                 ),
             ));
+        }
+        // The signs are right (NaN is refused above); now the magnitudes.
+        let [lo, hi] = STIFFNESS_PER_LOAD_RANGE;
+        for (key, name, unit, k) in [
+            ("LONGITUDINAL_COEFFICIENTS.PKX1", "K_x", "", kx / fz0),
+            ("LATERAL_COEFFICIENTS.PKY1", "|K_y|", "/rad", -ky / fz0),
+        ] {
+            if !(lo..=hi).contains(&k) {
+                return Err(Error::invalid(
+                    key,
+                    format!(
+                        "{name} / F'_z0 at FNOMIN is {k}{unit}; it must lie in [{lo}, {hi}]{unit} (tyres have about 10 to 30)"
+                    ),
+                ));
+            }
         }
         Ok(())
     }
@@ -157,6 +204,19 @@ impl MagicFormula {
         write_text(path, &self.to_tir())
     }
 }
+
+/// Range of the scaling factors λ (the `L*` of `[SCALING_COEFFICIENTS]`): a factor scales a
+/// measured coefficient to another road or tyre state, by at most a thousand either way.
+pub const SCALING_RANGE: [f64; 2] = [1e-3, 1e3];
+
+/// Range of the tyre-road friction coefficient at the nominal load, `|μ(F_z0)|`: from ice
+/// (about 0.05) to well above a racing slick on dry asphalt (about 2).
+pub const FRICTION_RANGE: [f64; 2] = [0.05, 5.0];
+
+/// Range of a slip or cornering stiffness per unit load at the nominal load, `K(F_z0) / F'_z0`
+/// (per unit slip, per rad): car and van tyres have about 10 to 30 (the shipped files 15 to 22),
+/// a thousand is no tyre.
+pub const STIFFNESS_PER_LOAD_RANGE: [f64; 2] = [0.1, 1000.0];
 
 /// The coefficient sections, in file order.
 const SECTIONS: [&str; 3] = ["SCALING_COEFFICIENTS", "LONGITUDINAL_COEFFICIENTS", "LATERAL_COEFFICIENTS"];
