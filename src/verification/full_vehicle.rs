@@ -58,6 +58,7 @@ impl FullVehicle {
                 ),
             ));
         }
+        structure.check_load_case(vehicle)?;
         Ok(FullVehicle { vehicle: vehicle.clone(), structure: Arc::new(structure), tyre })
     }
 
@@ -71,6 +72,7 @@ impl FullVehicle {
                 format!("the full vehicle was loaded from {}, not from this file", self.vehicle.path.display()),
             ));
         }
+        self.structure.check_load_case(&vehicle)?;
         Ok(FullVehicle { vehicle, structure: Arc::clone(&self.structure), tyre: Arc::clone(&self.tyre) })
     }
 

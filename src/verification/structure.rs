@@ -369,6 +369,43 @@ impl Structure {
         Ok(s)
     }
 
+    /// Checks that `vehicle`'s load case stays off this (reference) structure's hard travel
+    /// limits: a static compression grown past a joint's upper limit (measured from the design
+    /// position of the vehicle as written) would rest the body on it. An error at the case's
+    /// `payload_kg`; nothing to check without a load case.
+    pub fn check_load_case(&self, vehicle: &Vehicle) -> Result<()> {
+        let Some(l) = &vehicle.load_case else { return Ok(()) };
+        let reference = vehicle.unloaded();
+        for (name, joint, extra, limit) in [
+            (
+                "front",
+                "front_left_suspension",
+                vehicle.front.static_compression_m() - reference.front.static_compression_m(),
+                self.front[0].limits_m[1],
+            ),
+            (
+                "rear",
+                "rear_axle_bounce",
+                vehicle.rear.static_compression_m() - reference.rear.static_compression_m(),
+                self.rear.heave_limits_m[1],
+            ),
+        ] {
+            if extra.is_nan() || extra >= limit {
+                return Err(Error::input(
+                    &vehicle.path,
+                    format!("load_case[{}].payload_kg", l.index),
+                    format!(
+                        "case \"{}\": compresses the {name} springs {:.1} mm further than the vehicle as written, onto the URDF's hard travel limit (joint {joint}: upper = {:.0} mm)",
+                        l.name,
+                        1e3 * extra,
+                        1e3 * limit
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Adds a load case's payload to the chassis: the chassis frame moves to the combined centre
     /// of gravity (every anchor and the visual box shift by the opposite amount, so the body
     /// stays where it was) and the chassis takes the combined mass and inertias (parallel-axis

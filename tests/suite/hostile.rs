@@ -596,10 +596,19 @@ fn a_payload_the_statics_cannot_carry_is_refused_naming_its_key() {
         &ridelab(&["inspect", "--vehicle", s(&tipped), "--load-case", "full payload"]),
         &["tipped.toml", "load_case[2].payload_x_m", "leaves the front axle a sprung load of -", "tips"],
     );
-    // Between the axles it stands; a strut without a bump stop says so, not "inf mm".
+    // Between the axles it stands on its springs, 292 mm below the design position at the
+    // front: on the URDF's hard travel limits (upper 110 mm front, 120 mm rear), where the rapier
+    // model's wheel loads had nothing to do with the statics.
     let heavy = v.join("heavy.toml");
     std::fs::write(&heavy, &t).unwrap();
-    let o = ridelab_ok(&["inspect", "--vehicle", s(&heavy), "--load-case", "full payload"]);
+    fails_with(
+        &ridelab(&["inspect", "--vehicle", s(&heavy), "--load-case", "full payload"]),
+        &["heavy.toml", "load_case[2].payload_kg", "hard travel limit", "front_left_suspension: upper = 110 mm"],
+    );
+    // 1 t stays within them; a strut without a bump stop says so, not "inf mm".
+    let tonne = v.join("tonne.toml");
+    std::fs::write(&tonne, t.replace("payload_kg = 5000.0", "payload_kg = 1000.0")).unwrap();
+    let o = ridelab_ok(&["inspect", "--vehicle", s(&tonne), "--load-case", "full payload"]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("travel to bump stop       front none (no bump stop)"), "{text}");
     assert!(!text.contains("inf") && !text.contains("NaN"), "{text}");
