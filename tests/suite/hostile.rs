@@ -143,7 +143,7 @@ fn comfort_and_steering_inputs_out_of_range_are_errors_not_inf_or_nan() {
     let dir = scratch("hostile", "ranges");
     let csv = dir.join("huge.csv");
     let rows: String =
-        (0..64).map(|i| format!("{},{}\n", i as f64 * 0.01, if i % 2 == 0 { 1e160 } else { -1e160 })).collect();
+        (0..64).map(|i| format!("{},{}\n", i as f64 * 0.001, if i % 2 == 0 { 1e160 } else { -1e160 })).collect();
     std::fs::write(&csv, format!("t_s,a_m_s2\n{rows}")).unwrap();
     fails_with(&ridelab(&["comfort", s(&csv), "--weighting", "wk"]), &["huge.csv", "a_m_s2", "overflow"]);
     let m = manoeuvres_in(&dir);
@@ -242,7 +242,7 @@ fn curves_for_another_vehicle_swapped_edited_or_of_the_wrong_model_are_refused()
 fn a_bom_in_a_csv_header_is_not_part_of_the_column_name() {
     let dir = scratch("hostile", "bom");
     let csv = dir.join("bom.csv");
-    let rows: String = (0..64).map(|i| format!("{},{}\n", i as f64 * 0.01, (i as f64 * 0.6).sin())).collect();
+    let rows: String = (0..64).map(|i| format!("{},{}\n", i as f64 * 0.001, (i as f64 * 0.6).sin())).collect();
     std::fs::write(&csv, format!("\u{feff}t_s,a_m_s2\n{rows}")).unwrap();
     ridelab_ok(&["comfort", s(&csv), "--weighting", "wk"]);
 }
@@ -507,4 +507,258 @@ fn an_output_directory_that_is_a_mount_point_is_written() {
     let _ = std::process::Command::new("umount").arg(s(&out)).status();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(written && leftovers.is_empty(), "{leftovers:?}");
+}
+
+/// The small study S of issue 18 (one speed, `realisations = 1`, `duration_s = 3`, `grid_n = 3`)
+/// in `dir/name`, on the shipped van, with `top` among its top-level keys and `roads` as its
+/// `[[road]]` tables.
+fn small_study(dir: &Path, name: &str, top: &str, roads: &str) -> PathBuf {
+    let van = std::fs::canonicalize("vehicles/van.toml").unwrap();
+    let text = format!(
+        "name = \"S\"\nvehicle = {:?}\nrealisations = 1\nseed = 1\nduration_s = 3.0\ntransient_s = 1.0\ngrid_n = 3\n{top}\n{roads}\n[[speed]]\nkmh = 50.0\n",
+        van.display().to_string()
+    );
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const GOOD_ROAD: &str = "[[road]]\nspectrum = { type = \"iso8608\", class = \"B\" }\n";
+
+#[test]
+fn every_road_of_a_study_is_checked_under_its_own_index() {
+    // Only the first case's road used to be validated: a bad second one panicked in
+    // Profile::synthesize (exit 101); a length of 1e12 m was blamed on `road.dx_m`.
+    let dir = scratch("hostile", "roads");
+    let out = dir.join("out");
+    let cases: &[(&str, &str, &[&str])] = &[
+        ("c.toml", "spectrum = { type = \"robson\", c = nan, waviness = 2.5 }", &["road[1].spectrum.c", "finite"]),
+        (
+            "gd.toml",
+            "spectrum = { type = \"iso8608_value\", gd_n0_m3 = 0.0, waviness = 2.0 }",
+            &["road[1].spectrum.gd_n0_m3", "> 0"],
+        ),
+        (
+            "w.toml",
+            "spectrum = { type = \"robson\", c = 250e-8, waviness = inf }",
+            &["road[1].spectrum.waviness", "(0, 10]"],
+        ),
+        (
+            "long.toml",
+            "spectrum = { type = \"iso8608\", class = \"C\" }\nlength_m = 1e12",
+            &["road[1].length_m", "limit of 20000000", "shorter road"],
+        ),
+        (
+            "3e6.toml",
+            "spectrum = { type = \"iso8608\", class = \"C\" }\nlength_m = 3e6",
+            &["road[1].length_m", "150000001 samples"],
+        ),
+    ];
+    for (name, road, needles) in cases {
+        let f = small_study(&dir, name, "", &format!("{GOOD_ROAD}\n[[road]]\n{road}\n"));
+        let r = ridelab(&["study", "--study", s(&f), "--out", s(&out)]);
+        let mut needles = needles.to_vec();
+        needles.push(name);
+        fails_with(&r, &needles);
+        assert!(!String::from_utf8_lossy(&r.stderr).contains("dx_m:"), "{name}: names a key the file does not set");
+        assert!(!out.exists(), "{name}: nothing may be written");
+    }
+    // The first road under its index too, not as the problem's `road`.
+    let f = small_study(&dir, "first.toml", "", &format!("{GOOD_ROAD}length_m = 1e12\n"));
+    let r = ridelab(&["study", "--study", s(&f), "--out", s(&out)]);
+    fails_with(&r, &["first.toml", "road[0].length_m"]);
+    assert!(!out.exists());
+}
+
+#[test]
+fn arrays_of_the_wrong_length_are_refused_not_cut() {
+    // serde reads [f64; N] and (f64, f64) from the first N values and the TOML reader drops the
+    // rest: `weights = [1, 1, 1, 5]` ran as [1, 1, 1].
+    let dir = scratch("hostile", "arrays");
+    let out = dir.join("out");
+    for (name, top, key, reason) in [
+        ("w4.toml", "weights = [1.0, 1.0, 1.0, 5.0]", "weights", "give 3 values, got 4"),
+        ("w2.toml", "weights = [1.0, 1.0]", "weights", "give 3 values, got 2"),
+        ("sb3.toml", "spring_bounds = [0.5, 2.0, 3.0]", "spring_bounds", "give 2 values, got 3"),
+        ("db1.toml", "damper_bounds = [0.3]", "damper_bounds", "give 2 values, got 1"),
+    ] {
+        let f = small_study(&dir, name, top, GOOD_ROAD);
+        fails_with(&ridelab(&["study", "--study", s(&f), "--out", s(&out)]), &[name, key, reason]);
+        assert!(!out.exists(), "{name}: nothing may be written");
+    }
+    // The arrays that are right still read.
+    let ok = small_study(&dir, "ok.toml", "weights = [1.0, 1.0, 0.0]\nspring_bounds = [0.5, 2.0]", GOOD_ROAD);
+    let study = ridelab::seed::study_file::Study::load(&ok, None).unwrap();
+    assert_eq!((study.spec.weights, study.spec.spring_bounds), ([1.0, 1.0, 0.0], (0.5, 2.0)));
+    let v = vehicles_in(&dir);
+    for (name, from, to, key, reason) in [
+        (
+            "abs3.toml",
+            "abs_slip_band = [0.08, 0.18]",
+            "abs_slip_band = [0.08, 0.18, 0.5]",
+            "full_vehicle.brake_control.abs_slip_band",
+            "give 2 values, got 3",
+        ),
+        (
+            "inertia4.toml",
+            "payload_inertia_kg_m2 = [85.1, 199.4, 266.3]",
+            "payload_inertia_kg_m2 = [85.1, 199.4, 266.3, 1e9]",
+            "load_case[1].payload_inertia_kg_m2",
+            "give 3 values, got 4",
+        ),
+    ] {
+        let p = edited_copy(&v, "vehicles/van.toml", name, from, to);
+        fails_with(&ridelab(&["inspect", "--vehicle", s(&p)]), &[name, key, reason]);
+    }
+}
+
+#[test]
+fn a_payload_the_statics_cannot_carry_is_refused_naming_its_key() {
+    let dir = scratch("hostile", "payload");
+    let v = vehicles_in(&dir);
+    // An inertia no payload inside the body can have (it printed "pitch NaN Hz").
+    let huge = edited_copy(
+        &v,
+        "vehicles/van.toml",
+        "huge.toml",
+        "payload_inertia_kg_m2 = [85.1, 199.4, 266.3]",
+        "payload_inertia_kg_m2 = [85.1, 1e30, 266.3]",
+    );
+    fails_with(
+        &ridelab(&["inspect", "--vehicle", s(&huge), "--load-case", "half payload"]),
+        &["huge.toml", "load_case[1].payload_inertia_kg_m2", "Iyy = 1000000000000000000000000000000", "m d^2"],
+    );
+    // The bound by hand: 480.55 kg, d^2 = 4.569^2 + 1.844^2 + (2 x 0.8045)^2 = 26.851... m^2.
+    let d2: f64 = 4.569f64.powi(2) + 1.844f64.powi(2) + (2.0 * 0.8045f64).powi(2);
+    let bound = format!("{:.1} kg m^2", 480.55 * d2);
+    let over = edited_copy(
+        &v,
+        "vehicles/van.toml",
+        "over.toml",
+        "payload_inertia_kg_m2 = [85.1, 199.4, 266.3]",
+        &format!("payload_inertia_kg_m2 = [85.1, {}, {}]", 480.55 * d2 * 1.01, 480.55 * d2),
+    );
+    fails_with(&ridelab(&["inspect", "--vehicle", s(&over), "--load-case", "half payload"]), &["over.toml", &bound]);
+    // Moments no body has: I_zz above I_xx + I_yy.
+    let triangle = edited_copy(
+        &v,
+        "vehicles/van.toml",
+        "triangle.toml",
+        "payload_inertia_kg_m2 = [85.1, 199.4, 266.3]",
+        "payload_inertia_kg_m2 = [10.0, 10.0, 30.0]",
+    );
+    fails_with(
+        &ridelab(&["inspect", "--vehicle", s(&triangle), "--load-case", "half payload"]),
+        &["triangle.toml", "load_case[1].payload_inertia_kg_m2", "sum of the other two"],
+    );
+    // 5 t on a van without ratings or bump stops, with linear springs: behind the rear axle it
+    // lifts the front axle (it printed negative loads, "inf mm" and "NaN Hz" with exit 0).
+    let text = std::fs::read_to_string("vehicles/van.toml").unwrap();
+    let cut = |t: &str, from: &str, to: &str| {
+        let (a, b) = (t.find(from).unwrap(), t.find(to).unwrap());
+        format!("{}{}", &t[..a], &t[b..])
+    };
+    let mut t = cut(&text, "[ratings]", "# Load cases");
+    t = cut(&t, "[front.bump_stop]", "[front.rebound_stop]");
+    t = cut(&t, "[rear.bump_stop]", "[rear.rebound_stop]");
+    let t = t
+        .replace(
+            "type = \"table\"\ncompression_m = [0.0, 0.05, 0.10, 0.15, 0.20]\nforce_n = [0.0, 1955.0, 3910.0, 6660.0, 10660.0]",
+            "type = \"linear\"\nrate_n_per_m = 39100.0",
+        )
+        .replace("payload_kg = 886.1", "payload_kg = 5000.0");
+    assert!(!t.contains("bump_stop]") && !t.contains("[ratings]") && t.contains("payload_kg = 5000.0"));
+    let tipped = v.join("tipped.toml");
+    std::fs::write(&tipped, t.replace("payload_x_m = 1.4815", "payload_x_m = 3.5")).unwrap();
+    fails_with(
+        &ridelab(&["inspect", "--vehicle", s(&tipped), "--load-case", "full payload"]),
+        &["tipped.toml", "load_case[2].payload_x_m", "leaves the front axle a sprung load of -", "tips"],
+    );
+    // Between the axles it stands on its springs, 292 mm below the design position at the
+    // front: on the URDF's hard travel limits (upper 110 mm front, 120 mm rear), where the rapier
+    // model's wheel loads had nothing to do with the statics.
+    let heavy = v.join("heavy.toml");
+    std::fs::write(&heavy, &t).unwrap();
+    fails_with(
+        &ridelab(&["inspect", "--vehicle", s(&heavy), "--load-case", "full payload"]),
+        &["heavy.toml", "load_case[2].payload_kg", "hard travel limit", "front_left_suspension: upper = 110 mm"],
+    );
+    // 1 t stays within them; a strut without a bump stop says so, not "inf mm".
+    let tonne = v.join("tonne.toml");
+    std::fs::write(&tonne, t.replace("payload_kg = 5000.0", "payload_kg = 1000.0")).unwrap();
+    let o = ridelab_ok(&["inspect", "--vehicle", s(&tonne), "--load-case", "full payload"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("travel to bump stop       front none (no bump stop)"), "{text}");
+    assert!(!text.contains("inf") && !text.contains("NaN"), "{text}");
+}
+
+#[test]
+fn comfort_below_the_sample_rate_of_the_weighting_band_is_refused() {
+    // 1e300 s steps printed a_w 0 and "not uncomfortable".
+    let dir = scratch("hostile", "rate");
+    let write = |name: &str, dt: f64| {
+        let rows: String = (0..64).map(|i| format!("{:e},{}\n", i as f64 * dt, (i as f64 * 0.7).sin())).collect();
+        let p = dir.join(name);
+        std::fs::write(&p, format!("t_s,a_m_s2\n{rows}")).unwrap();
+        p
+    };
+    let slow = write("slow.csv", 1e300);
+    fails_with(&ridelab(&["comfort", s(&slow)]), &["slow.csv", "t_s", "below the 160 Hz", "0.5 to 80 Hz"]);
+    // 100 Hz sees only the band up to 50 Hz: refused for Wk and Wd, enough for Wf (0.1-0.5 Hz).
+    let hundred = write("hundred.csv", 0.01);
+    fails_with(&ridelab(&["comfort", s(&hundred), "--weighting", "wd"]), &["hundred.csv", "t_s", "160 Hz"]);
+    ridelab_ok(&["comfort", s(&hundred), "--weighting", "wf"]);
+    let half = write("half.csv", 4.0);
+    fails_with(&ridelab(&["comfort", s(&half), "--weighting", "wf"]), &["half.csv", "t_s", "below the 1 Hz"]);
+    // Exactly twice the top of the band is enough.
+    ridelab_ok(&["comfort", s(&write("ok.csv", 1.0 / 160.0)), "--weighting", "wk"]);
+}
+
+#[test]
+fn absurd_tir_values_are_refused_with_the_file_and_key() {
+    let text = std::fs::read_to_string("vehicles/tyres/van-pacejka2006.tir").unwrap();
+    let edit = |key: &str, value: &str| -> String {
+        text.lines()
+            .map(|l| {
+                if l.split('=').next().is_some_and(|k| k.trim() == key) {
+                    format!("{key} = {value}\n")
+                } else {
+                    format!("{l}\n")
+                }
+            })
+            .collect()
+    };
+    for (key, value, needles) in [
+        ("LMUY", "1e6", &["SCALING_COEFFICIENTS.LMUY", "[0.001, 1000]"][..]),
+        ("LFZO", "1e-9", &["SCALING_COEFFICIENTS.LFZO", "[0.001, 1000]"]),
+        ("LKX", "1e-300", &["SCALING_COEFFICIENTS.LKX", "[0.001, 1000]"]),
+        ("LHX", "-1", &["SCALING_COEFFICIENTS.LHX", "0 (its term off)"]),
+        ("PKY1", "-1e308", &["LATERAL_COEFFICIENTS.PKY1", "[0.1, 1000]"]),
+        ("PKY1", "-1e4", &["LATERAL_COEFFICIENTS.PKY1", "[0.1, 1000]"]),
+        ("PKX1", "1e5", &["LONGITUDINAL_COEFFICIENTS.PKX1", "[0.1, 1000]"]),
+        ("PDX1", "300", &["LONGITUDINAL_COEFFICIENTS.PDX1", "[0.05, 5]"]),
+        ("PDY1", "0", &["LATERAL_COEFFICIENTS.PDY1", "[0.05, 5]"]),
+        ("PCY1", "3", &["LATERAL_COEFFICIENTS.PCY1", "(0, 2]"]),
+    ] {
+        let edited = edit(key, value);
+        assert_ne!(edited, text, "{key} edited");
+        let e = ridelab::verification::tyre::parse_tir(Path::new("absurd.tir"), &edited).unwrap_err().to_string();
+        assert!(e.starts_with("absurd.tir: ") && !e.contains('\n'), "{key} = {value}: {e}");
+        for n in needles {
+            assert!(e.contains(n), "{key} = {value}: `{n}` missing from {e}");
+        }
+    }
+    // Zero still switches a term off, and every shipped file is accepted.
+    ridelab::verification::tyre::parse_tir(Path::new("lhx0.tir"), &edit("LHX", "0")).unwrap();
+    for f in ["vehicles/tyres/van-pacejka2006.tir", "vehicles/tyres/commonroad.tir", "vehicles/tyres/205-60R15.tir"] {
+        ridelab::verification::tyre::read_tir(Path::new(f)).unwrap();
+    }
+    // End to end: the vehicle's check names the .tir file.
+    let dir = scratch("hostile", "tir");
+    let v = vehicles_in(&dir);
+    std::fs::write(v.join("tyres/van-pacejka2006.tir"), edit("LMUY", "1e6")).unwrap();
+    fails_with(
+        &ridelab(&["check", "manoeuvres/ride.toml", "--vehicle", s(&v.join("van.toml"))]),
+        &["van-pacejka2006.tir", "SCALING_COEFFICIENTS.LMUY"],
+    );
 }
