@@ -1460,3 +1460,37 @@ fn check_reports_the_fishhook_series_per_speed() {
         assert!(xml.contains("the series stopped at its first tip-up") || ran == 5, "{xml}");
     }
 }
+
+#[test]
+fn a_run_that_drives_past_a_lane_has_not_completed_the_course() {
+    // Issue 18 item 3: a van that drove straight through ISO 3888-1 at y = 0 (a tyre without
+    // grip) touched no cone and reached the course's end: "course completed" passed. Every gate
+    // (a left and a right cone at one station) must be passed between its cones. Two synthetic
+    // runs at 1 kHz over the course: on the reference path (between every gate) and straight on.
+    use ridelab::verification::manoeuvre::Telemetry;
+    use ridelab::verification::metrics::{course_completed, gates_passed};
+    let spec = ManoeuvreSpec::load(Path::new("manoeuvres/iso3888-1.toml")).unwrap();
+    let course = spec.course(1.844).unwrap();
+    let ridelab::verification::manoeuvre::driver::Path::Lateral(path) = &course.path else {
+        panic!("a lane change has a lateral path")
+    };
+    let end = course.end_x_m.unwrap();
+    let run = |y: &dyn Fn(f64) -> f64| {
+        let mut t = Telemetry::new(0.001);
+        let mut x = course.start_m[0];
+        while x <= end + 5.0 {
+            let mut s = ridelab::verification::sim::VehicleState::default();
+            s.position_m = [x, y(x), 0.5];
+            t.states.push(s);
+            x += 0.02;
+        }
+        t
+    };
+    let on_path = run(&|x| path.y_at(x));
+    let straight = run(&|_| 0.0);
+    assert!(gates_passed(&course, &on_path) && course_completed(&course, &on_path) == Some(true));
+    assert!(!gates_passed(&course, &straight) && course_completed(&course, &straight) == Some(false));
+    // The straight run is beside section 3's lane (3.5 m to the left) and touches none of its
+    // cones: only the gate check can tell.
+    assert!(course.cones.iter().filter(|c| c.section == 3).all(|c| c.y_m.abs() > 1.844 / 2.0));
+}

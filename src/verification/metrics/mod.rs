@@ -157,13 +157,34 @@ impl EscIntervention {
     }
 }
 
+/// Every gate of a lane-change course (a left and a right cone at the same station) was passed
+/// between its cones: where the CoG first reaches the gate's x, its y lies between the two cones.
+/// A vehicle that drives past a lane (beside the offset lane of ISO 3888, touching no cone) has
+/// not driven the course, though it reached its end (issue 18 item 3).
+pub fn gates_passed(course: &Course, t: &Telemetry) -> bool {
+    use crate::verification::manoeuvre::ConeEdge;
+    course.cones.iter().filter(|c| c.edge == ConeEdge::Left).all(|left| {
+        let Some(right) = course
+            .cones
+            .iter()
+            .find(|c| c.edge == ConeEdge::Right && c.section == left.section && (c.x_m - left.x_m).abs() < 1e-9)
+        else {
+            return true;
+        };
+        match t.states.iter().find(|s| s.position_m[0] >= left.x_m) {
+            Some(s) => (right.y_m..=left.y_m).contains(&s.position_m[1]),
+            None => false,
+        }
+    })
+}
+
 /// Whether the run went through what its manoeuvre measures: a lane-change course, when the
-/// CoG passed the end of its last lane; a step steer, when the run lasted to the end of the step
+/// CoG passed the end of its last lane and between the cones of every gate ([`gates_passed`]); a step steer, when the run lasted to the end of the step
 /// plus the steady window; a sine with dwell, to 1.75 s after completion of steer (FMVSS 126's
 /// last measure); a fishhook, to its completion. `None` for other runs.
 pub fn course_completed(course: &Course, t: &Telemetry) -> Option<bool> {
     if let Some(x_end) = course.end_x_m {
-        return Some(t.states.iter().any(|s| s.position_m[0] >= x_end));
+        return Some(t.states.iter().any(|s| s.position_m[0] >= x_end) && gates_passed(course, t));
     }
     let end_s = t.states.last().map_or(0.0, |s| s.t_s);
     let completion = t.steer_window_s.and_then(|(_, c)| c);
