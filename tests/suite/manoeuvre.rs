@@ -1479,9 +1479,8 @@ fn a_run_that_drives_past_a_lane_has_not_completed_the_course() {
         let mut t = Telemetry::new(0.001);
         let mut x = course.start_m[0];
         while x <= end + 5.0 {
-            let mut s = ridelab::verification::sim::VehicleState::default();
-            s.position_m = [x, y(x), 0.5];
-            t.states.push(s);
+            t.states
+                .push(ridelab::verification::sim::VehicleState { position_m: [x, y(x), 0.5], ..Default::default() });
             x += 0.02;
         }
         t
