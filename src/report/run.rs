@@ -30,11 +30,6 @@ pub const ESC_COLUMNS: [&str; 8] = [
     "rr_esc_brake_n_m",
 ];
 
-/// The vehicle's ESC is fitted and on: its runs carry the ESC's channels.
-pub fn esc_on(vehicle: &Vehicle) -> bool {
-    vehicle.esc_enabled()
-}
-
 /// Telemetry columns with their units (SI), in file order (without the ESC's
 /// [`ESC_COLUMNS`]).
 pub fn telemetry_header() -> Vec<String> {
@@ -302,7 +297,7 @@ impl<'a> RunWriter<'a> {
             Plan::Search { .. } => "all speeds".into(),
         };
         let path = out.join("recording.rrd");
-        let esc = esc_on(vehicle);
+        let esc = vehicle.esc_enabled();
         let rec = match (record, &m.plan) {
             (false, _) => None,
             (true, Plan::Single { .. }) => {
@@ -328,7 +323,7 @@ impl<'a> RunWriter<'a> {
     pub fn finish(self, outcome: &Outcome, wall_s: f64) -> Result<()> {
         if let Some(rec) = self.rec {
             if !matches!(outcome, Outcome::Single(_)) {
-                rec.send_blueprint(&run_blueprint_with_esc(&self.tabs, esc_on(self.vehicle)))?;
+                rec.send_blueprint(&run_blueprint_with_esc(&self.tabs, self.vehicle.esc_enabled()))?;
             }
             rec.finish()?;
         }
@@ -490,7 +485,7 @@ fn push_search(out: &mut Vec<String>, s: &SpeedSearchResult) {
             let cones: Vec<String> = r.cone_hits.iter().map(|h| h.cone.label()).collect();
             result += &format!("; cones hit: {}", cones.join(", "));
         }
-        if r.max_abs_sideslip_deg > SPIN_OUT_SIDESLIP_DEG {
+        if r.spun_out() {
             result += &format!("; SPIN-OUT (sideslip over {SPIN_OUT_SIDESLIP_DEG:.0} deg)");
         }
         out.push(format!(

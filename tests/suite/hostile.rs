@@ -433,7 +433,11 @@ fn a_van_sliding_off_the_side_of_the_pad_ends_its_run_as_off_road() {
 
 /// The pid of a process that has ended (and been reaped): no process runs under it now.
 fn dead_pid() -> u32 {
-    let mut c = std::process::Command::new("true").spawn().unwrap();
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .arg("--version")
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
     let pid = c.id();
     c.wait().unwrap();
     pid

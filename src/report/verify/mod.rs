@@ -18,7 +18,6 @@ use crate::foundation::io::write_text;
 use crate::foundation::vehicle::Vehicle;
 use crate::report::plot::{Axes, Series, line_plot, line_plot_marked, psd_band};
 use crate::report::recording::{Overlay, Recording, SCENE_EVERY, run_blueprint_with_esc};
-use crate::report::run::esc_on;
 use crate::verification::manoeuvre::{SearchGoal, Telemetry};
 use crate::verification::procedure::compare::{Comparison, LoadCaseComparison, SearchComparison};
 use crate::verification::sim::CORNERS;
@@ -73,7 +72,7 @@ fn record(dir: &Path, curves: &CurvesFile, cases: &[(&str, &Vehicle, &[Compariso
             tabs.push(Overlay { prefixes: vec![format!("default/{stem}"), format!("optimised/{stem}")], name: stem });
         }
     }
-    let esc = cases.iter().any(|(_, v, _)| esc_on(v));
+    let esc = cases.iter().any(|(_, v, _)| v.esc_enabled());
     let rec = Recording::create_with_blueprint(
         &dir.join("recording.rrd"),
         "ridelab verify",
@@ -154,12 +153,7 @@ impl TipUp {
             lift_mm: 1000.0 * lift_m,
             rollover: at.is_some_and(|r| r.rollover),
             max_abs_sideslip_deg: s.runs.iter().map(|r| r.max_abs_sideslip_deg).fold(0.0, f64::max),
-            spin_outs: s
-                .runs
-                .iter()
-                .filter(|r| r.max_abs_sideslip_deg > SPIN_OUT_SIDESLIP_DEG)
-                .map(|r| r.speed.label())
-                .collect(),
+            spin_outs: s.runs.iter().filter(|r| r.spun_out()).map(|r| r.speed.label()).collect(),
         }
     }
 
@@ -219,7 +213,7 @@ pub fn rollover_case(cases: &[LoadCaseComparison]) -> Option<RolloverCase> {
     Some(RolloverCase {
         load_case: case.name().to_string(),
         mass_kg: case.mass_kg(),
-        esc_on: esc_on(&case.vehicle),
+        esc_on: case.vehicle.esc_enabled(),
         manoeuvre: c.manoeuvre.label(),
         default: TipUp::of(&sc.default),
         optimised: TipUp::of(&sc.optimised),
@@ -275,7 +269,7 @@ pub fn esc_lines(cases: &[LoadCaseComparison]) -> Vec<String> {
         let find = |cs: &[Comparison], series: bool| {
             cs.iter().find(|c| if series { c.series.is_some() } else { c.search.is_some() }).cloned()
         };
-        let on = if esc_on(&case.vehicle) { "ESC on" } else { "ESC off" };
+        let on = if case.vehicle.esc_enabled() { "ESC on" } else { "ESC off" };
         if let Some(c) = find(&case.comparisons, true) {
             let sc = c.series.as_ref().expect("a series");
             let mut line = format!(
@@ -323,7 +317,7 @@ fn manoeuvre_section(
         md.push_str(&search_section(sc));
         let (bd, bo) =
             (c.default.metrics.whole_run.max_abs_sideslip_deg, c.optimised.metrics.whole_run.max_abs_sideslip_deg);
-        if bd.max(bo) > SPIN_OUT_SIDESLIP_DEG {
+        if c.default.metrics.spun_out() || c.optimised.metrics.spun_out() {
             let _ = writeln!(
                 md,
                 "At {} the van spins out (max |sideslip| {bd:.1} deg with the default curves, {bo:.1} deg with the optimised; above {SPIN_OUT_SIDESLIP_DEG:.0} deg counts as a spin-out here; ESC {}): a wheel lift there comes from the van sliding sideways, not from an on-road roll, and does not rank the designs.\n",
@@ -459,7 +453,7 @@ pub fn write_report(dir: &Path, vehicle: &Path, curves: &Path, cases: &[LoadCase
             }
         }
         let slug = case_slug(case);
-        let esc = esc_on(&case.vehicle);
+        let esc = case.vehicle.esc_enabled();
         for c in &case.comparisons {
             manoeuvre_section(dir, (&slug, if esc { ", ESC on" } else { "" }, esc), c, "###", &mut md)?;
         }
@@ -517,7 +511,7 @@ pub fn verification_json(cases: &[LoadCaseComparison]) -> serde_json::Value {
             serde_json::json!({
                 "load_case": case.load_case,
                 "mass_kg": case.mass_kg(),
-                "esc_on": esc_on(&case.vehicle),
+                "esc_on": case.vehicle.esc_enabled(),
                 "manoeuvres": by_file(&case.comparisons),
                 "esc_off": by_file(&case.esc_off),
             })

@@ -65,7 +65,7 @@ pub fn search_rows(sc: &SearchComparison) -> Vec<SearchRow> {
                 (SearchGoal::LowestTipUp, true) => "tip-up".to_string(),
                 (_, _) => format!("fail ({})", r.failed().join(", ")),
             };
-            let spun_out = r.max_abs_sideslip_deg > SPIN_OUT_SIDESLIP_DEG;
+            let spun_out = r.spun_out();
             SearchRowRun {
                 max_two_wheel_lift_mm: 1000.0 * r.max_two_wheel_lift_m,
                 max_abs_roll_deg: r.max_abs_roll_deg,

@@ -44,7 +44,7 @@ pub struct SeriesRowRun {
 /// The rows of a series comparison, one per direction and multiple either design ran.
 pub fn series_rows(sc: &SeriesComparison) -> Vec<SeriesRow> {
     let one = |s: &SeriesResult, direction, index| {
-        s.runs.iter().find(|r| r.amplitude.direction == direction && r.amplitude.index == index).map(|r| {
+        s.runs.iter().find(|r| (r.amplitude.direction, r.amplitude.index) == (direction, index)).map(|r| {
             let f = r.fmvss126.as_ref();
             SeriesRowRun {
                 amplitude_deg: r.amplitude.amplitude_deg,

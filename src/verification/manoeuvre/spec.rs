@@ -379,6 +379,12 @@ impl SeriesAmplitude {
         format!("{} {k} x ({:.1} deg)", self.direction.name(), self.amplitude_deg)
     }
 
+    /// The same place in the series as `other` (direction and position; the degrees differ between
+    /// designs, each with its own delta_0.3g).
+    pub fn same_as(&self, other: &SeriesAmplitude) -> bool {
+        self.direction == other.direction && self.index == other.index
+    }
+
     /// The run's output sub-directory: `left_01_31.0deg`.
     pub fn dir_name(&self) -> String {
         format!("{}_{:02}_{:.1}deg", self.direction.name(), self.index, self.amplitude_deg)

@@ -274,20 +274,19 @@ fn compare_search(m: Manoeuvre, vehicle: &FullVehicle, optimised: &FullVehicle) 
         return Err(m.error("speed.search", "no speeds to compare"));
     };
     let (default, opt) = (d_runs.swap_remove(k - 1), o_runs.swap_remove(k - 1));
-    let realisations = vec![(default.metrics.clone(), opt.metrics.clone())];
-    Ok(Comparison {
-        manoeuvre: m,
-        default,
-        optimised: opt,
-        realisations,
-        seeds: Vec::new(),
-        search: Some(SearchComparison { default: d, optimised: o, shown }),
-        series: None,
-    })
+    Ok(Comparison { search: Some(SearchComparison { default: d, optimised: o, shown }), ..one_run(m, default, opt) })
+}
+
+/// A comparison of one run per design (the run a search or a series shows): its metrics the only
+/// realisation, no road seeds; the caller sets its search or series.
+fn one_run(m: Manoeuvre, default: RunResult, optimised: RunResult) -> Comparison {
+    let realisations = vec![(default.metrics.clone(), optimised.metrics.clone())];
+    Comparison { manoeuvre: m, default, optimised, realisations, seeds: Vec::new(), search: None, series: None }
 }
 
 /// An amplitude series (FMVSS 126) with the default `vehicle` and the `optimised` one, the two
-/// designs in parallel; each keeps only the telemetry of the run at the shown amplitude.
+/// designs in parallel; of their runs' telemetry only the shown amplitude's is kept in the
+/// comparison (all of them are held until the series ends, as for a speed search).
 fn compare_series(m: Manoeuvre, vehicle: &FullVehicle, optimised: &FullVehicle) -> Result<Comparison> {
     let series = |v: &FullVehicle| -> Result<(SeriesResult, Vec<(SeriesAmplitude, RunResult)>)> {
         let mut runs = Vec::new();
@@ -303,29 +302,17 @@ fn compare_series(m: Manoeuvre, vehicle: &FullVehicle, optimised: &FullVehicle) 
     let (d, o) = rayon::join(|| series(vehicle), || series(optimised));
     let ((d, mut d_runs), (o, mut o_runs)) = (d?, o?);
     let first = d.planned.first().map(|a| a.direction);
-    let both = |a: &SeriesAmplitude| o_runs.iter().any(|(b, _)| b.direction == a.direction && b.index == a.index);
+    let both = |a: &SeriesAmplitude| o_runs.iter().any(|(b, _)| b.same_as(a));
     // The largest amplitude of the first direction that both designs ran and passed (the most
     // severe run both handle), else the first both ran.
-    let passed = |runs: &[SeriesRun], a: &SeriesAmplitude| {
-        runs.iter().any(|r| r.amplitude.direction == a.direction && r.amplitude.index == a.index && r.pass)
-    };
+    let passed = |runs: &[SeriesRun], a: &SeriesAmplitude| runs.iter().any(|r| r.amplitude.same_as(a) && r.pass);
     let ran = |a: &SeriesAmplitude| Some(a.direction) == first && both(a);
     let clean = d_runs.iter().rposition(|(a, _)| ran(a) && passed(&d.runs, a) && passed(&o.runs, a));
     let Some(k) = clean.or_else(|| d_runs.iter().position(|(a, _)| ran(a))) else {
         return Err(m.error("steering.series", "no amplitude run by both designs"));
     };
     let (shown, default) = d_runs.swap_remove(k);
-    let j =
-        o_runs.iter().position(|(b, _)| b.direction == shown.direction && b.index == shown.index).expect("both ran it");
+    let j = o_runs.iter().position(|(b, _)| b.same_as(&shown)).expect("both ran it");
     let (_, opt) = o_runs.swap_remove(j);
-    let realisations = vec![(default.metrics.clone(), opt.metrics.clone())];
-    Ok(Comparison {
-        manoeuvre: m,
-        default,
-        optimised: opt,
-        realisations,
-        seeds: Vec::new(),
-        search: None,
-        series: Some(SeriesComparison { default: d, optimised: o, shown }),
-    })
+    Ok(Comparison { series: Some(SeriesComparison { default: d, optimised: o, shown }), ..one_run(m, default, opt) })
 }

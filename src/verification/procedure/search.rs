@@ -104,6 +104,12 @@ impl SpeedRun {
         self.two_wheel_lift || self.rollover
     }
 
+    /// The run spun out: its sideslip passed [`crate::verification::metrics::SPIN_OUT_SIDESLIP_DEG`]
+    /// (the rule of [`Metrics::spun_out`]).
+    pub fn spun_out(&self) -> bool {
+        self.max_abs_sideslip_deg > crate::verification::metrics::SPIN_OUT_SIDESLIP_DEG
+    }
+
     /// Whether this run is what the search with `goal` looks for, ending it.
     pub fn ends_search(&self, goal: SearchGoal) -> bool {
         match goal {

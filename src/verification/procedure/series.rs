@@ -178,9 +178,7 @@ impl SeriesResult {
 
     /// The planned amplitudes that were not run (above a rollover in their direction).
     pub fn not_run(&self) -> Vec<SeriesAmplitude> {
-        let ran = |p: &SeriesAmplitude| {
-            self.runs.iter().any(|r| r.amplitude.direction == p.direction && r.amplitude.index == p.index)
-        };
+        let ran = |p: &SeriesAmplitude| self.runs.iter().any(|r| r.amplitude.same_as(p));
         self.planned.iter().filter(|p| !ran(p)).copied().collect()
     }
 
