@@ -80,6 +80,7 @@ const FLAGS: &[(&str, &str)] = &[
     ("spring_bounds", "--spring-bounds"),
     ("damper_bounds", "--damper-bounds"),
     ("esc", "--esc"),
+    ("load_case", "--load-case"),
 ];
 
 /// `e` with the flag in place of [`COMMAND_LINE`] when it is about a command-line value whose key

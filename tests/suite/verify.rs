@@ -216,6 +216,21 @@ fn a_load_case_the_vehicle_lacks_fails_on_one_line_and_writes_nothing() {
     );
     assert!(!out.exists(), "nothing written");
     assert!(String::from_utf8_lossy(&o.stdout).is_empty());
+    // The same case twice would run it twice into one figure directory: refused.
+    let o = common::ridelab(&[
+        "verify",
+        "--curves",
+        curves.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--load-case",
+        "full payload",
+        "--load-case",
+        "full payload",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    common::fails_with(&o, &["--load-case: load_case[1]: ", "\"full payload\" is given twice"]);
+    assert!(!out.exists(), "nothing written");
 }
 
 #[test]

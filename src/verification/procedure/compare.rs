@@ -140,6 +140,9 @@ pub fn load_case_vehicles(vehicle: &Vehicle, names: &[String]) -> Result<Vec<(Op
     if names.is_empty() {
         return Ok(vec![(None, vehicle.clone())]);
     }
+    if let Some((i, name)) = names.iter().enumerate().find(|(i, n)| names[..*i].contains(n)) {
+        return Err(Error::argument(format!("load_case[{i}]"), format!("\"{name}\" is given twice")));
+    }
     names.iter().map(|name| Ok((Some(name.clone()), vehicle.with_load_case(name)?))).collect()
 }
 
