@@ -97,6 +97,21 @@ impl Error {
         Error::Io { file: file.as_ref().to_path_buf(), action: "cannot write", source }
     }
 
+    /// The error with a path under `from` named under `to` instead: an output written in a
+    /// staging directory is reported at the place the user asked for ([`crate::foundation::io::StagedDir::fill`]).
+    pub fn relocated(self, from: &Path, to: &Path) -> Self {
+        let moved = |file: PathBuf| match file.strip_prefix(from) {
+            Ok(rest) if rest.as_os_str().is_empty() => to.to_path_buf(),
+            Ok(rest) => to.join(rest),
+            Err(_) => file,
+        };
+        match self {
+            Error::Input { file, key, reason } => Error::Input { file: moved(file), key, reason },
+            Error::Io { file, action, source } => Error::Io { file: moved(file), action, source },
+            other => other,
+        }
+    }
+
     /// A numerical failure.
     pub fn numerical(context: impl fmt::Display, reason: impl fmt::Display) -> Self {
         Error::Numerical { context: context.to_string(), reason: one_line(&reason.to_string()) }

@@ -110,6 +110,9 @@ impl StagedDir {
         if target.exists() && !target.is_dir() {
             return Err(Error::input(target, "out", "exists and is not a directory"));
         }
+        if !target.exists() && target.symlink_metadata().is_ok() {
+            return Err(Error::input(target, "out", "is a symbolic link to nothing (its target does not exist)"));
+        }
         let name = target.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().to_string());
         let parent = target.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
         let beside = format!(".{name}.partial-");
@@ -133,8 +136,20 @@ impl StagedDir {
         &self.staging
     }
 
+    /// Runs `write` on the staging directory; an error about a file in it names the file where
+    /// the user will look for it, in the target (`out/recording.rrd`, not
+    /// `.out.partial-4242/recording.rrd`).
+    pub fn fill<T>(&self, write: impl FnOnce(&Path) -> Result<T>) -> Result<T> {
+        write(&self.staging).map_err(|e| e.relocated(&self.staging, &self.target))
+    }
+
     /// Moves the staged result into the target.
-    pub fn commit(mut self) -> Result<()> {
+    pub fn commit(self) -> Result<()> {
+        let (staging, target) = (self.staging.clone(), self.target.clone());
+        self.move_into_target().map_err(|e| e.relocated(&staging, &target))
+    }
+
+    fn move_into_target(mut self) -> Result<()> {
         std::fs::create_dir_all(&self.target).map_err(|e| Error::write(&self.target, e))?;
         let entries = std::fs::read_dir(&self.staging).map_err(|e| Error::read(&self.staging, e))?;
         for entry in entries {

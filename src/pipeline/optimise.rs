@@ -38,12 +38,14 @@ pub fn optimise(
     let objective = Objective::new(&vehicle, problem)?;
     let optimum = slsqp(&objective, max_iterations, "SLSQP", progress)?;
     let staged = StagedDir::new(out)?;
-    write_optimisation(staged.path(), &vehicle, &objective, &optimum)?;
-    if record {
-        let model = objective.problem.model;
-        let path = staged.path().join("recording.rrd");
-        write_history_recording(&path, "ridelab optimise", model, Some(&optimum), None, None)?;
-    }
+    staged.fill(|dir| {
+        write_optimisation(dir, &vehicle, &objective, &optimum)?;
+        if record {
+            let model = objective.problem.model;
+            write_history_recording(&dir.join("recording.rrd"), "ridelab optimise", model, Some(&optimum), None, None)?;
+        }
+        Ok(())
+    })?;
     staged.commit()?;
     Ok(Optimisation { vehicle, objective, optimum })
 }
@@ -64,11 +66,14 @@ pub fn grid(
     let objective = Objective::new(&vehicle, problem)?;
     let map = grid_map(&objective, n, "grid", progress)?;
     let staged = StagedDir::new(out)?;
-    write_grid(staged.path(), &map, None)?;
-    if record {
-        let model = objective.problem.model;
-        write_history_recording(&staged.path().join("recording.rrd"), "ridelab grid", model, None, Some(&map), None)?;
-    }
+    staged.fill(|dir| {
+        write_grid(dir, &map, None)?;
+        if record {
+            let model = objective.problem.model;
+            write_history_recording(&dir.join("recording.rrd"), "ridelab grid", model, None, Some(&map), None)?;
+        }
+        Ok(())
+    })?;
     staged.commit()?;
     Ok((objective, map))
 }

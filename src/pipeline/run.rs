@@ -58,10 +58,13 @@ pub fn run(req: &RunRequest) -> Result<RunReport> {
         inputs["esc"] = serde_json::json!(if on { "on" } else { "off" });
     }
     let staged = StagedDir::new(&out)?;
-    let mut writer = RunWriter::new(&m, &vehicle, staged.path(), req.telemetry_rate_hz, req.record, inputs)?;
-    let full = FullVehicle::load(&vehicle)?;
-    let outcome = execute(&m, &full, &mut writer)?;
-    writer.finish(&outcome, started.elapsed().as_secs_f64())?;
+    let outcome = staged.fill(|dir| {
+        let mut writer = RunWriter::new(&m, &vehicle, dir, req.telemetry_rate_hz, req.record, inputs)?;
+        let full = FullVehicle::load(&vehicle)?;
+        let outcome = execute(&m, &full, &mut writer)?;
+        writer.finish(&outcome, started.elapsed().as_secs_f64())?;
+        Ok(outcome)
+    })?;
     staged.commit()?;
     Ok(RunReport { manoeuvre: m, outcome, out })
 }

@@ -67,23 +67,25 @@ pub fn study(
         None => Vec::new(),
     };
     let staged = StagedDir::new(out)?;
-    let dir = staged.path();
-    write_study(dir, &file, &study, &transfer)?;
-    if !transfer.is_empty() {
-        crate::report::transfer::write_transfer(dir, &transfer)?;
-    }
-    let curves_path = out.join("optimised.toml");
-    let comparisons = if let Some(full) = &full {
-        let cases = load_case_vehicles(&vehicle, &file.load_cases())?;
-        let cases = super::verify::esc_cases(cases, esc)?;
-        let cases = compare_load_cases(full, &cases, &study.curves, &default_manoeuvres(), realisations)?;
-        crate::report::verify::write_all(&dir.join("verify"), vehicle_path, (&curves_path, &study.curves), &cases)?;
-        Some(cases)
-    } else {
-        None
-    };
-    let summary = summary_json(&study, &transfer, comparisons.as_deref());
-    write_summary(dir, &summary)?;
+    let (comparisons, summary) = staged.fill(|dir| {
+        write_study(dir, &file, &study, &transfer)?;
+        if !transfer.is_empty() {
+            crate::report::transfer::write_transfer(dir, &transfer)?;
+        }
+        let curves_path = out.join("optimised.toml");
+        let comparisons = if let Some(full) = &full {
+            let cases = load_case_vehicles(&vehicle, &file.load_cases())?;
+            let cases = super::verify::esc_cases(cases, esc)?;
+            let cases = compare_load_cases(full, &cases, &study.curves, &default_manoeuvres(), realisations)?;
+            crate::report::verify::write_all(&dir.join("verify"), vehicle_path, (&curves_path, &study.curves), &cases)?;
+            Some(cases)
+        } else {
+            None
+        };
+        let summary = summary_json(&study, &transfer, comparisons.as_deref());
+        write_summary(dir, &summary)?;
+        Ok((comparisons, summary))
+    })?;
     staged.commit()?;
     Ok(StudyReport { file, study, transfer, comparisons, summary })
 }

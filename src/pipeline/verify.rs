@@ -45,7 +45,7 @@ pub fn verify(job: &VerifyJob, out: &Path) -> Result<Vec<LoadCaseComparison>> {
     let full = crate::verification::full_vehicle::FullVehicle::load(&vehicle)?;
     let cases = compare_load_cases(&full, &cases, &curves, &manoeuvres, job.realisations)?;
     let staged = crate::foundation::io::StagedDir::new(out)?;
-    crate::report::verify::write_all(staged.path(), &job.vehicle, (&job.curves, &curves), &cases)?;
+    staged.fill(|dir| crate::report::verify::write_all(dir, &job.vehicle, (&job.curves, &curves), &cases))?;
     staged.commit()?;
     Ok(cases)
 }

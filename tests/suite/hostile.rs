@@ -513,6 +513,62 @@ fn an_output_directory_that_is_a_mount_point_is_written() {
     assert!(written && leftovers.is_empty(), "{leftovers:?}");
 }
 
+/// Runs ridelab with `args` to its end, or kills it after `limit_s` seconds: a hang is a failure
+/// of the test, not of the suite.
+fn ridelab_within(args: &[&str], limit_s: u64) -> std::process::Output {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed().as_secs() > limit_s {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("ridelab {args:?} still running after {limit_s} s: hung");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_full_disk_while_a_recording_is_written_is_an_error_not_a_hang() {
+    // Issue 18 item 2: `--out` on a file system that fills up while `recording.rrd` is written.
+    // Rerun's file sink stopped its writer thread on the write error and its flush then waited
+    // for ever: `optimise` and `study` hung at 0 % CPU with the staging directory left. Real
+    // small tmpfs file systems (root, as CI is): one that holds optimise's CSV and figures
+    // (~80 kB) but not its recording (~180 kB), one that holds the small study's lumped part
+    // (~1 MB) but not its verification recording (~45 MB).
+    let dir = scratch("hostile", "disk-full");
+    let study = small_study(&dir, "S.toml", "", GOOD_ROAD);
+    for (name, size, args) in [
+        ("opt", "128k", vec!["optimise", "quarter"]),
+        ("study", "4m", vec!["study", "--study", s(&study), "--realisations", "1", "--esc", "off"]),
+    ] {
+        let disk = dir.join(name);
+        std::fs::create_dir_all(&disk).unwrap();
+        let size = format!("size={size}");
+        let mount = std::process::Command::new("mount").args(["-t", "tmpfs", "-o", &size, "tmpfs", s(&disk)]).status();
+        assert!(mount.is_ok_and(|m| m.success()), "mounting a tmpfs needs root (CI runs as root)");
+        let out = disk.join("o");
+        let mut args = args.clone();
+        args.extend(["--out", s(&out)]);
+        let o = ridelab_within(&args, 600);
+        let left: Vec<_> = std::fs::read_dir(&disk).unwrap().flatten().map(|e| e.file_name()).collect();
+        let _ = std::process::Command::new("umount").arg(s(&disk)).status();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: one line: {err}");
+        // The error names the file where the user asked for it, not the hidden staging directory.
+        assert!(err.contains(&format!("{}/", out.display())) && !err.contains("partial"), "{name}: {err}");
+        assert!(err.contains("recording.rrd") && err.contains("No space left on device"), "{name}: {err}");
+        assert!(left.is_empty(), "{name}: nothing left behind: {left:?}");
+    }
+}
+
 /// The small study S of issue 18 (one speed, `realisations = 1`, `duration_s = 3`, `grid_n = 3`)
 /// in `dir/name`, on the shipped van, with `top` among its top-level keys and `roads` as its
 /// `[[road]]` tables.

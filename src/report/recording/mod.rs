@@ -62,7 +62,96 @@ impl ViewProperties {
 /// An open `.rrd` file.
 pub struct Recording {
     rec: rerun::RecordingStream,
+    file: std::sync::Arc<RrdFile>,
     path: std::path::PathBuf,
+}
+
+/// The `.rrd` file a [`Recording`] streams into, encoded as Rerun's own file sink encodes it (its
+/// stream header, LZ4-compressed protobuf messages, the footer with the chunk manifest) on a
+/// writer thread of its own. Rerun's `FileSink` stops its writer thread on a write error, after
+/// which the next flush waits for ever (a full disk hung `optimise` and `study` at 0 % CPU); this
+/// writer keeps the first error, discards every later message, answers every flush with the
+/// error, and [`RrdFile::finish`] returns it.
+struct RrdFile {
+    tx: std::sync::Mutex<Option<std::sync::mpsc::SyncSender<RrdCommand>>>,
+    writer: std::sync::Mutex<Option<std::thread::JoinHandle<std::result::Result<(), String>>>>,
+}
+
+enum RrdCommand {
+    Message(Box<rerun::log::LogMsg>),
+    Flush(std::sync::mpsc::SyncSender<std::result::Result<(), String>>),
+}
+
+type RrdEncoder = rerun::external::re_log_encoding::Encoder<std::io::BufWriter<std::fs::File>>;
+
+impl RrdFile {
+    fn create(path: &Path) -> Result<RrdFile> {
+        use rerun::external::re_log_encoding::{Encoder, EncodingOptions};
+        let file = std::fs::File::create(path).map_err(|e| Error::write(path, e))?;
+        let version = rerun::external::re_build_info::CrateVersion::LOCAL;
+        let encoder = Encoder::new_eager(version, EncodingOptions::PROTOBUF_COMPRESSED, std::io::BufWriter::new(file))
+            .map_err(|e| rr_error(path, e))?;
+        let (tx, rx) = std::sync::mpsc::sync_channel(1024);
+        let writer = std::thread::Builder::new()
+            .name("rrd_writer".into())
+            .spawn(move || write_rrd(encoder, rx))
+            .map_err(|e| rr_error(path, e))?;
+        Ok(RrdFile { tx: std::sync::Mutex::new(Some(tx)), writer: std::sync::Mutex::new(Some(writer)) })
+    }
+
+    fn send(&self, command: RrdCommand) -> bool {
+        let tx = self.tx.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        tx.as_ref().is_some_and(|tx| tx.send(command).is_ok())
+    }
+
+    /// Flushes what was sent; the first write error so far, if any.
+    fn flush(&self) -> std::result::Result<(), String> {
+        let (reply, answer) = std::sync::mpsc::sync_channel(1);
+        if !self.send(RrdCommand::Flush(reply)) {
+            return Err("the file is closed".into());
+        }
+        answer.recv().unwrap_or_else(|_| Err("the writer thread ended".into()))
+    }
+
+    /// Closes the file after everything sent: writes the footer; the first error of the whole
+    /// stream, if any.
+    fn finish(&self) -> std::result::Result<(), String> {
+        drop(self.tx.lock().unwrap_or_else(std::sync::PoisonError::into_inner).take());
+        let writer = self.writer.lock().unwrap_or_else(std::sync::PoisonError::into_inner).take();
+        match writer.map(std::thread::JoinHandle::join) {
+            Some(Ok(result)) => result,
+            Some(Err(_)) => Err("the writer thread panicked".into()),
+            None => Err("the file was closed twice".into()),
+        }
+    }
+}
+
+/// The writer thread: encodes every message until the channel closes, then the footer. After
+/// the first error it keeps receiving (so no sender ever waits on it) and discards.
+fn write_rrd(mut encoder: RrdEncoder, rx: std::sync::mpsc::Receiver<RrdCommand>) -> std::result::Result<(), String> {
+    let mut failed: Option<String> = None;
+    for command in rx {
+        match command {
+            RrdCommand::Message(msg) => {
+                if failed.is_none() {
+                    failed = encoder.append(&msg).err().map(|e| e.to_string());
+                }
+            }
+            RrdCommand::Flush(reply) => {
+                if failed.is_none() {
+                    failed = encoder.flush_blocking().err().map(|e| e.to_string());
+                }
+                let _ = reply.send(failed.clone().map_or(Ok(()), Err));
+            }
+        }
+    }
+    let result = match failed {
+        Some(reason) => Err(reason),
+        None => encoder.finish().and_then(|()| encoder.flush_blocking()).map_err(|e| e.to_string()),
+    };
+    // Unwrapped, the encoder does not try the footer again on drop.
+    let _ = encoder.into_inner();
+    result
 }
 
 fn rr_error(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -71,6 +160,24 @@ fn rr_error(path: &Path, e: impl std::fmt::Display) -> Error {
 
 fn f32x3(a: [f64; 3]) -> [f32; 3] {
     [a[0] as f32, a[1] as f32, a[2] as f32]
+}
+
+/// The [`RrdFile`] as the recording stream's sink.
+struct RrdSink(std::sync::Arc<RrdFile>);
+
+impl rerun::sink::LogSink for RrdSink {
+    fn send(&self, msg: rerun::log::LogMsg) {
+        // A failure is kept by the writer and reported by `Recording::finish`.
+        self.0.send(RrdCommand::Message(Box::new(msg)));
+    }
+
+    fn flush_blocking(&self, _timeout: std::time::Duration) -> std::result::Result<(), rerun::sink::SinkFlushError> {
+        self.0.flush().map_err(rerun::sink::SinkFlushError::failed)
+    }
+
+    fn defers_finalization_to_shutdown(&self) -> bool {
+        true
+    }
 }
 
 impl Recording {
@@ -110,13 +217,22 @@ impl Recording {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| Error::write(dir, e))?;
         }
-        let rec = builder.save(path).map_err(|e| rr_error(path, e))?;
-        Ok(Recording { rec, path: path.to_path_buf() })
+        let file = std::sync::Arc::new(RrdFile::create(path)?);
+        let rec = builder.buffered().map_err(|e| rr_error(path, e))?;
+        rec.set_sink(Box::new(RrdSink(file.clone())));
+        Ok(Recording { rec, file, path: path.to_path_buf() })
     }
 
-    /// Flushes and closes the file.
+    /// Flushes and closes the file: the first write error of the recording, if any (a full disk).
     pub fn finish(self) -> Result<()> {
-        self.rec.flush_blocking().map_err(|e| rr_error(&self.path, e))
+        let flushed = self.rec.flush_blocking();
+        drop(self.rec);
+        let closed = self.file.finish();
+        match (closed, flushed) {
+            (Err(reason), _) => Err(rr_error(&self.path, reason)),
+            (Ok(()), Err(e)) => Err(rr_error(&self.path, e)),
+            (Ok(()), Ok(())) => Ok(()),
+        }
     }
 }
 
