@@ -262,3 +262,27 @@ fn fuzz_csv_tables() {
         contract("csv", table.map(|t| (t.column("v_m_s").to_vec(), t.column("f_n").to_vec())))
     });
 }
+
+#[test]
+fn fuzz_study_files() {
+    // Study files with several roads, speeds and load cases (studies/van.toml: two roads, three
+    // speeds, three load cases and a full-vehicle map), on the shipped van with its brake control
+    // and ESC: a mutated file loads (every road, load case and limit checked) and its first
+    // realisation's roads are synthesised, or it is a one-line error.
+    let dir = common::scratch("fuzz", "study");
+    let van = std::fs::canonicalize("vehicles/van.toml").unwrap();
+    let text = std::fs::read_to_string("studies/van.toml").unwrap();
+    let seed = dir.join("seed.toml");
+    let line = text.lines().find(|l| l.starts_with("vehicle =")).expect("studies/van.toml names its vehicle");
+    std::fs::write(&seed, text.replace(line, &format!("vehicle = {:?}", van.display().to_string()))).unwrap();
+    fuzz("study", seed.to_str().unwrap(), 1, |t| {
+        let p = scratch_file(&dir, "s.toml", t);
+        contract(
+            "study",
+            ridelab::seed::study_file::Study::load(&p, None).map(|s| {
+                let roads = s.profiles(0..1);
+                (s.cases.len(), roads.iter().flatten().map(|r| r.len()).sum::<usize>())
+            }),
+        )
+    });
+}
