@@ -22,14 +22,16 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<()> {
     let d = &a.design;
-    let results = ridelab::pipeline::check::check(
-        &a.manoeuvres,
-        &d.vehicle.vehicle,
-        d.vehicle.load_case(),
-        d.curves.as_deref(),
-        super::EscSwitch::on(a.esc),
-        a.junit.as_deref(),
-    )?;
+    let results = super::with_spinner("check", || {
+        ridelab::pipeline::check::check(
+            &a.manoeuvres,
+            &d.vehicle.vehicle,
+            d.vehicle.load_case(),
+            d.curves.as_deref(),
+            super::EscSwitch::on(a.esc),
+            a.junit.as_deref(),
+        )
+    })?;
     let table = ridelab::report::check::table(&results);
     super::print_lines(&table.lines);
     if table.failures > 0 {

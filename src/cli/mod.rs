@@ -46,6 +46,15 @@ enum Command {
     Study(optimise::StudyArgs),
 }
 
+/// `work` with a spinner and its elapsed time on stderr while it runs (when stderr is a terminal):
+/// the full-vehicle commands take seconds to minutes.
+fn with_spinner<T>(what: &str, work: impl FnOnce() -> Result<T>) -> Result<T> {
+    let bar = ridelab::foundation::progress::Progress::on_terminal().spinner(what);
+    let result = work();
+    bar.finish_and_clear();
+    result
+}
+
 /// Runs the parsed command; an error about a command-line value names its flag ([`name_flag`]).
 pub fn run(cli: Cli) -> Result<()> {
     let result = match cli.command {

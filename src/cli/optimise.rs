@@ -206,6 +206,9 @@ pub struct StudyArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
+    /// Run even when the study is estimated above its file's `max_estimated_min` (default 60).
+    #[arg(long)]
+    yes: bool,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -302,15 +305,17 @@ pub fn run_grid(a: GridArgs) -> Result<()> {
 }
 
 pub fn run_study(a: StudyArgs) -> Result<()> {
-    let r = ridelab::pipeline::study::study(
-        &a.study,
-        a.vehicle.as_deref(),
-        a.n,
-        a.realisations,
-        super::EscSwitch::on(a.esc),
-        &a.out,
-        &progress(a.json),
-    )?;
+    let job = ridelab::pipeline::study::StudyJob {
+        study: a.study.clone(),
+        vehicle: a.vehicle.clone(),
+        grid_n: a.n,
+        realisations: a.realisations,
+        esc: super::EscSwitch::on(a.esc),
+        confirmed: a.yes,
+    };
+    let prepared = job.prepare()?;
+    eprintln!("{}", prepared.estimate.line());
+    let r = prepared.run(&a.out, &progress(a.json))?;
     if a.json {
         super::print_json(&r.summary);
         return Ok(());

@@ -37,7 +37,7 @@ pub fn run(a: Args) -> Result<()> {
         telemetry_rate_hz: a.telemetry_rate_hz,
         record: !a.no_recording,
     };
-    let r = ridelab::pipeline::run::run(&req)?;
+    let r = super::with_spinner("run", || ridelab::pipeline::run::run(&req))?;
     super::print_lines(&ridelab::report::run::terminal_lines(&r.manoeuvre, &req.manoeuvre, &r.outcome, &r.out));
     Ok(())
 }

@@ -36,7 +36,7 @@ pub fn run(a: Args) -> Result<()> {
         load_cases: v.load_cases,
         esc: super::EscSwitch::on(a.esc),
     };
-    let cases = ridelab::pipeline::verify::verify(&job, &a.out)?;
+    let cases = super::with_spinner("verify", || ridelab::pipeline::verify::verify(&job, &a.out))?;
     super::print_lines(&ridelab::report::verify::terminal_lines(&cases));
     println!("wrote {}", a.out.join("report.md").display());
     Ok(())

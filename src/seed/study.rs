@@ -17,6 +17,80 @@ use crate::foundation::vehicle::{AxlePosition, Vehicle};
 /// Most SLSQP iterations of a study's optimisation.
 pub const STUDY_MAX_ITERATIONS: usize = 100;
 
+/// Objective evaluations a study's SLSQP run from the base design is assumed to take, for the
+/// work estimate ([`lumped_work`]): measured 171 (front, quarter car) and 377 (rear, half car)
+/// on `studies/van.toml`; an optimisation stops after [`STUDY_MAX_ITERATIONS`] iterations.
+pub const SLSQP_EVALUATIONS_ESTIMATE: u64 = 400;
+
+/// Objective evaluations assumed per Pareto point (SLSQP at the sweep's coarser tolerance, from
+/// the previous point's optimum).
+pub const SWEEP_EVALUATIONS_ESTIMATE: u64 = 100;
+
+/// The lumped-model work of a study, estimated before it runs.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct LumpedWork {
+    /// Runs: one case on one road realisation, `duration_s` simulated.
+    pub runs: u64,
+    /// Their simulated time (s).
+    pub simulated_s: f64,
+    /// Their CPU time (s) at the rates measured on this machine.
+    pub cpu_s: f64,
+}
+
+/// The lumped-model work of the study `file`: per axle, SLSQP ([`SLSQP_EVALUATIONS_ESTIMATE`]
+/// evaluations) and the `grid_n`² grid over every case and realisation, the case table and
+/// improvement, the held-out realisations, the re-optimisation per realisation and the Pareto
+/// points ([`SWEEP_EVALUATIONS_ESTIMATE`] each) as the file asks; its CPU time from each model's
+/// speed measured here: a batch of [`super::objective::BATCH`] designs (as the grid and the
+/// sweeps evaluate them) over the first 4 cases on their first road realisation with records of
+/// at most 4 s after the transient, timed on one thread after one warm-up batch.
+pub fn lumped_work(file: &StudyFile) -> Result<LumpedWork> {
+    use crate::foundation::characteristic::Scales;
+    let s = &file.spec;
+    let cases = file.cases.len() as u64;
+    let r = s.realisations as u64;
+    let per_evaluation = cases * r;
+    let mut runs = (SLSQP_EVALUATIONS_ESTIMATE + (s.grid_n * s.grid_n) as u64 + 4) * per_evaluation;
+    if let Some(u) = &s.uncertainty {
+        runs += 2 * cases * u.held_out_realisations as u64;
+        if u.reoptimise && r > 1 {
+            runs += r * SLSQP_EVALUATIONS_ESTIMATE * cases;
+        }
+    }
+    if let Some(p) = &s.pareto {
+        runs += p.points as u64 * SWEEP_EVALUATIONS_ESTIMATE * per_evaluation;
+    }
+    // The probe: at most the first 4 cases, records of at most 4 s after the transient, on the
+    // first realisation, so that the estimate of a study of hours takes a moment.
+    let mut probe = file.clone();
+    probe.cases.truncate(4);
+    probe.spec.duration_s = s.duration_s.min(s.transient_s + 4.0);
+    let probe_cases = probe.cases.len() as u64;
+    let profiles = probe.profiles(0..1);
+    let designs: Vec<Scales> = (0..super::objective::BATCH)
+        .map(|i| Scales { spring: 0.8 + 0.1 * i as f64, damper: 1.2 - 0.1 * i as f64 })
+        .collect();
+    // Timed on one thread: rayon's idle workers spin, which a process CPU clock would count.
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| crate::foundation::error::Error::numerical("work estimate", e))?;
+    let mut cpu_s = 0.0;
+    for model in [Model::Quarter, Model::Half] {
+        let objective = probe.objective(model, 0..1, &profiles)?;
+        let batch_s = one.install(|| {
+            let mut ws = objective.workspace();
+            objective.evaluate_many(&designs, &mut ws);
+            let start = std::time::Instant::now();
+            objective.evaluate_many(&designs, &mut ws);
+            start.elapsed().as_secs_f64().max(1e-6)
+        });
+        let per_simulated_s = batch_s / ((designs.len() as u64 * probe_cases) as f64 * probe.spec.duration_s);
+        cpu_s += runs as f64 * s.duration_s * per_simulated_s;
+    }
+    Ok(LumpedWork { runs: 2 * runs, simulated_s: 2.0 * runs as f64 * s.duration_s, cpu_s })
+}
+
 /// One axle's optimisation and its grid cross-check.
 pub struct AxleStudy {
     /// The objective (problem and base design).

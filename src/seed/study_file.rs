@@ -159,6 +159,22 @@ pub struct StudySpec {
     /// The full-vehicle check; absent: not run.
     #[serde(default)]
     pub full_vehicle: Option<TransferSpec>,
+    /// Longest estimated wall time (min) the study runs without `--yes` (default
+    /// [`DEFAULT_MAX_ESTIMATED_MIN`]; 0.01 to 1e6): a study estimated above it is refused before it
+    /// starts.
+    #[serde(default = "default_max_estimated_min")]
+    pub max_estimated_min: f64,
+}
+
+/// Course laid before a full-vehicle ride's profile (m): the start and the run-up lead (an upper
+/// bound of `verification::procedure::ride`'s `START_X_M + a + LEAD_M`).
+const FULL_VEHICLE_LEAD_M: f64 = 100.0;
+
+/// The default of a study's `max_estimated_min`: an hour.
+pub const DEFAULT_MAX_ESTIMATED_MIN: f64 = 60.0;
+
+fn default_max_estimated_min() -> f64 {
+    DEFAULT_MAX_ESTIMATED_MIN
 }
 
 fn one() -> f64 {
@@ -294,6 +310,7 @@ impl Study {
                 check_positive(&format!("road[{i}].length_m"), l)?;
             }
         }
+        check_range("max_estimated_min", spec.max_estimated_min, 0.01, 1e6)?;
         for (i, s) in spec.speed.iter().enumerate() {
             check_range(&format!("speed[{i}].kmh"), s.kmh, 1.0, 300.0)?;
             check_range(&format!("speed[{i}].weight"), s.weight, 0.0, 1e6)?;
@@ -448,6 +465,20 @@ impl Study {
                 ));
             }
             spec.validate(&prefix)?;
+        }
+        // The full-vehicle map drives the same records on the full vehicle's course roads.
+        if self.spec.full_vehicle.is_some() {
+            let need = self.needed_road_m() * 1.1 + 10.0 + FULL_VEHICLE_LEAD_M;
+            let max = crate::foundation::road::MAX_COURSE_ROAD_M;
+            if need > max {
+                return Err(Error::invalid(
+                    "duration_s",
+                    format!(
+                        "the full-vehicle map drives {:.0} m in a {} s record at the top speed, above the full vehicle's road of at most {max} m: shorten duration_s or drop [full_vehicle]",
+                        need, self.spec.duration_s
+                    ),
+                ));
+            }
         }
         for model in [Model::Quarter, Model::Half] {
             self.problem(model).validate()?;

@@ -561,12 +561,75 @@ fn a_full_disk_while_a_recording_is_written_is_an_error_not_a_hang() {
         let _ = std::process::Command::new("umount").arg(s(&disk)).status();
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(1), "{name}: {err}");
-        assert_eq!(err.lines().count(), 1, "{name}: one line: {err}");
+        // The study says first what it estimated; the error is one line after it.
+        let errors: Vec<&str> = err.lines().filter(|l| !l.starts_with("estimated work: ")).collect();
+        assert_eq!(errors.len(), 1, "{name}: one line: {err}");
         // The error names the file where the user asked for it, not the hidden staging directory.
         assert!(err.contains(&format!("{}/", out.display())) && !err.contains("partial"), "{name}: {err}");
         assert!(err.contains("recording.rrd") && err.contains("No space left on device"), "{name}: {err}");
         assert!(left.is_empty(), "{name}: nothing left behind: {left:?}");
     }
+}
+
+#[test]
+fn a_study_says_how_long_it_will_take_and_one_of_hours_needs_yes() {
+    // Issue 18 item 9: 200 cases x 50 realisations x 1000 s records with a 41 x 41 grid was
+    // accepted and ran silently for hours. Now the work is estimated before anything runs (runs x
+    // simulated time at rates measured at start-up), printed, and a study above its
+    // `max_estimated_min` (default 60) is refused unless `--yes`.
+    let dir = scratch("hostile", "estimate");
+    let van = std::fs::canonicalize("vehicles/van.toml").unwrap();
+    let roads: String = (0..10)
+        .map(|i| {
+            format!(
+                "[[road]]\nname = \"r{i}\"\nspectrum = {{ type = \"iso8608\", class = \"{}\" }}\n",
+                &"ABCDE"[i % 5..i % 5 + 1]
+            )
+        })
+        .collect();
+    let speeds: String = (0..10).map(|i| format!("[[speed]]\nkmh = {}\n", 30 + 7 * i)).collect();
+    let loads = "[[load]]\ncase = \"kerb + driver\"\n[[load]]\ncase = \"full payload\"\n";
+    let header = |extra: &str| {
+        format!(
+            "name = \"big\"\nvehicle = {:?}\nrealisations = 50\nseed = 1\nduration_s = 1000.0\ntransient_s = 1.0\ngrid_n = 41\n{extra}\n",
+            van.display().to_string()
+        )
+    };
+    let big = dir.join("big.toml");
+    std::fs::write(&big, format!("{}{roads}{speeds}{loads}", header(""))).unwrap();
+    let out = dir.join("out");
+    let o = ridelab_within(&["study", "--study", s(&big), "--out", s(&out)], 120);
+    fails_with(
+        &o,
+        &["big.toml", "max_estimated_min", "h on", "above its limit of 60 min", "--yes", "41700000 lumped runs"],
+    );
+    assert!(!out.exists(), "nothing written");
+    // Its full-vehicle map would drive 30 km records on the full vehicle's course roads (at most
+    // 20 km), which failed in the map after the lumped part: refused when the file is read.
+    let mapped = dir.join("mapped.toml");
+    std::fs::write(
+        &mapped,
+        format!("{}{roads}{speeds}{loads}", header("[full_vehicle]\nn = 3\nhalf_span = 0.3\nrealisations = 1")),
+    )
+    .unwrap();
+    fails_with(
+        &ridelab(&["study", "--study", s(&mapped), "--out", s(&out)]),
+        &["mapped.toml", "duration_s", "20000 m"],
+    );
+    // The small study S (seconds) under a limit of 0.6 s: refused; with --yes it runs and says
+    // first what it estimated.
+    let small = small_study(&dir, "S.toml", "max_estimated_min = 0.01", GOOD_ROAD);
+    let args = ["study", "--study", s(&small), "--realisations", "1", "--esc", "off", "--out", s(&out)];
+    fails_with(&ridelab(&args), &["S.toml", "max_estimated_min", "above its limit of 0.01 min"]);
+    assert!(!out.exists(), "nothing written");
+    let o = ridelab(&[&args[..], &["--yes"]].concat());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.starts_with("estimated work: ") && err.contains(" lumped runs (") && err.contains(" full-vehicle runs ("),
+        "{err}"
+    );
+    assert!(out.join("summary.json").exists());
 }
 
 /// The small study S of issue 18 (one speed, `realisations = 1`, `duration_s = 3`, `grid_n = 3`)

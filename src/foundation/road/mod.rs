@@ -38,6 +38,10 @@ pub mod spectrum;
 pub mod surface;
 pub mod terrain;
 
+/// Longest road a full-vehicle course lays down (m): 20 km, a height field of at most 1e6 cells
+/// along at the coarsest spacing is what one run's memory allows.
+pub const MAX_COURSE_ROAD_M: f64 = 20_000.0;
+
 pub use profile::{CSV_COLUMNS, Disturbance, MAX_SAMPLES, Profile, RoadSpec, Track};
 pub use spectrum::{ISO_FIT_BAND_CYCLE_PER_M, N0_CYCLE_PER_M, RoadClass, Spectrum, classify};
 pub use surface::{RoadSurface, SurfaceContact};

@@ -49,7 +49,7 @@ impl ManoeuvreSpec {
 
     /// The road: length, width, spacing, rough section within it, disturbances.
     fn validate_road(&self) -> Result<()> {
-        check_range("road.length_m", self.road.length_m, 20.0, 20_000.0)?;
+        check_range("road.length_m", self.road.length_m, 20.0, crate::foundation::road::MAX_COURSE_ROAD_M)?;
         check_range("road.width_m", self.road.width_m, 3.0, 1000.0)?;
         check_range("road.dx_m", self.road.dx_m, 0.005, 1.0)?;
         if self.road.source.is_some() && self.road.rough.is_some() {

@@ -175,6 +175,32 @@ pub fn compare_load_cases(
         .collect()
 }
 
+/// The full-vehicle runs [`compare_load_cases`] will make (both designs; a rough-road manoeuvre on
+/// each of `realisations` roads, a speed search at every speed, an amplitude series at every
+/// amplitude plus its SIS run; the speed searches and series again ESC off when `esc_on`) and
+/// their simulated time at most (s, every run to the file's `max_time_s`), per load case.
+/// The amplitude series is counted at its multiples of delta_0.3g only: a vehicle whose 0.3 g
+/// steer angle is so small that the series runs on to its `min_last_deg` floor runs more.
+pub fn verification_work(manoeuvres: &[PathBuf], realisations: usize, esc_on: bool) -> Result<(u64, f64)> {
+    let (mut runs, mut simulated_s) = (0u64, 0.0);
+    for file in manoeuvres {
+        let m = Manoeuvre::load(file)?;
+        let (n, again) = match &m.plan {
+            Plan::Single { .. } => (if m.spec.road.rough.is_some() { realisations } else { 1 }, false),
+            Plan::Search { search, .. } => (search.speeds().len(), true),
+            Plan::Series { series, .. } => {
+                let delta_deg =
+                    if series.min_last_deg > 0.0 { series.min_last_deg / series.to_sis_multiple } else { 1.0 };
+                (series.amplitudes(delta_deg, None).len() + 1, true)
+            }
+        };
+        let n = 2 * n as u64 * if again && esc_on { 2 } else { 1 };
+        runs += n;
+        simulated_s += n as f64 * m.spec.max_time_s;
+    }
+    Ok((runs, simulated_s))
+}
+
 /// Checks a comparison's road realisations: 1 to [`MAX_REALISATIONS`]; the error is at the
 /// command-line key `realisations` ([`Error::argument`]).
 pub fn check_realisations(realisations: usize) -> Result<()> {

@@ -257,6 +257,28 @@ pub struct MapSpec {
     pub settings: TransferSettings,
 }
 
+/// The rides of [`transfer_map`] for an `n` x `n` map over `cases` cases: every cell, the lumped
+/// optimum and the base design, on every case.
+pub fn map_rides(n: usize, cases: usize) -> u64 {
+    ((n * n + 2) * cases) as u64
+}
+
+/// The full vehicle's measured speed (simulated seconds per CPU second, one core, set-up
+/// included): a 1 s straight ride of the base design of `vehicle` (a load case of `full`'s) on
+/// `road` at `speed_m_s`, timed by the process's CPU clock.
+pub fn ride_rate(full: &FullVehicle, vehicle: &Vehicle, road: &RoadSpec, speed_m_s: f64) -> Result<f64> {
+    let start = crate::foundation::progress::process_cpu_s();
+    let loaded = full.with_vehicle(vehicle.clone())?;
+    let duration_s = 1.0;
+    // The probe's road: what 1 s needs, from the same spectrum.
+    let mut road = road.clone();
+    road.length_m = road.length_m.min(1.05 * speed_m_s * duration_s + 50.0);
+    let road = RideRoad::new(vehicle, &road)?;
+    straight_ride_on(&loaded, &Design::default(), &road, speed_m_s, duration_s, 0.0)?;
+    let cpu_s = (crate::foundation::progress::process_cpu_s() - start).max(1e-6);
+    Ok(duration_s / cpu_s)
+}
+
 /// The full-vehicle map `spec` on `cases` around the lumped optimum `optimum` (both axles'
 /// scales; the other axle stays at its optimum): every (design, case) ride in parallel (rayon),
 /// normalised by the full vehicle's base design on the same case (the mapped axle at scales 1, 1,
