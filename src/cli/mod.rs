@@ -7,6 +7,7 @@ mod inspect;
 mod optimise;
 mod road;
 mod run;
+mod tyre;
 mod verify;
 
 use clap::{Parser, Subcommand};
@@ -44,6 +45,8 @@ enum Command {
     Verify(verify::Args),
     /// The whole study on a vehicle: optimise front (quarter car) and rear (half car), grid checks.
     Study(optimise::StudyArgs),
+    /// Tyre test rig: F_x(kappa), F_y(alpha) and combined slip of a .tir file per load, to CSV and SVG.
+    Tyre(tyre::Args),
 }
 
 /// Runs the parsed command; an error about a command-line value names its flag ([`name_flag`]).
@@ -59,6 +62,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Run(a) => run::run(a),
         Command::Check(a) => check::run(a),
         Command::Verify(a) => verify::run(a),
+        Command::Tyre(a) => tyre::run(a),
     };
     result.map_err(name_flag)
 }
@@ -81,6 +85,9 @@ const FLAGS: &[(&str, &str)] = &[
     ("damper_bounds", "--damper-bounds"),
     ("esc", "--esc"),
     ("load_case", "--load-case"),
+    // `ridelab tyre`'s rig settings (`RigSettings::validate`).
+    ("fz", "--fz"),
+    ("camber_deg", "--camber-deg"),
 ];
 
 /// `e` with the flag in place of [`COMMAND_LINE`] when it is about a command-line value whose key

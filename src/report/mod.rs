@@ -13,4 +13,5 @@ pub mod recording;
 pub mod run;
 pub mod study;
 pub mod transfer;
+pub mod tyre;
 pub mod verify;

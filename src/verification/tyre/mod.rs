@@ -78,6 +78,7 @@
 pub mod forces;
 pub mod model;
 pub mod parameter_sets;
+pub mod rig;
 pub mod tir;
 
 pub use model::TyreModel;
