@@ -5,7 +5,7 @@
 
 use crate::foundation::error::Result;
 use crate::foundation::io::{StagedDir, csv_string, write_text};
-use crate::report::plot::{Axes, Series, line_plot};
+use crate::report::plot::{Axes, Series, line_plot, tick_label};
 use crate::verification::tyre::FZ_LIMIT_RATIO;
 use crate::verification::tyre::MagicFormula;
 use crate::verification::tyre::rig::{
@@ -139,7 +139,7 @@ pub fn figure_files(s: &Sweeps) -> Vec<String> {
 /// Writes every output of `s` (the rig run of `tyre`, read from `tir`) into `dir`.
 pub fn write_into(dir: &Path, tir: &Path, tyre: &MagicFormula, s: &Sweeps) -> Result<()> {
     let name = tir.file_name().map_or_else(|| tir.display().to_string(), |n| n.to_string_lossy().to_string());
-    let camber = s.camber_rad.to_degrees();
+    let camber = tick_label(s.camber_rad.to_degrees());
     let fx: Vec<&Vec<f64>> = s.loads.iter().map(|l| &l.fx_n).collect();
     let fy: Vec<&Vec<f64>> = s.loads.iter().map(|l| &l.fy_n).collect();
     let cfy: Vec<&Vec<f64>> = s.loads.iter().flat_map(|l| &l.combined_fy_n).collect();
@@ -199,11 +199,11 @@ pub fn write(out: &Path, tir: &Path, tyre: &MagicFormula, s: &Sweeps) -> Result<
 /// is named.
 pub fn terminal_lines(tir: &Path, tyre: &MagicFormula, s: &Sweeps, out: &Path) -> Vec<String> {
     let mut lines = vec![format!(
-        "{}: FNOMIN {} N (load limit {} N), camber {} deg; {SWEEP_POINTS}-point sweeps, kappa ±{KAPPA_MAX}, alpha ±{ALPHA_MAX_DEG} deg",
+        "{}: FNOMIN {} N (load limit {} N), camber {} deg; {SWEEP_POINTS}-point sweeps, kappa -{KAPPA_MAX}..{KAPPA_MAX}, alpha -{ALPHA_MAX_DEG}..{ALPHA_MAX_DEG} deg",
         tir.display(),
         tyre.fz0_n,
         FZ_LIMIT_RATIO * tyre.fz0_n * tyre.lfzo,
-        s.camber_rad.to_degrees()
+        tick_label(s.camber_rad.to_degrees())
     )];
     lines.push(format!(
         "{:>9}  {:>9} {:>9}  {:>9} {:>10}  {:>12}  {:>12}  {:>10}",

@@ -18,6 +18,7 @@
 //! | the seed-2013 study byte for byte | [`study_outputs`] |
 //! | lumped optimum on the full vehicle (maps, one objective for both halves) | [`transfer`] |
 //! | Magic Formula and other tyre models | [`tyre`] |
+//! | the tyre test rig (`ridelab tyre`): sweeps, peaks, stiffnesses | [`tyre_rig`] |
 //! | the seams: a second tyre model, a measured road, the driver value | [`seams`] |
 //! | electronic stability control, FMVSS 126 with ESC | [`esc`] |
 //! | the rapier full vehicle against statics, linear models, conservation | [`full_vehicle`] |
@@ -57,4 +58,5 @@ mod study;
 mod study_outputs;
 mod transfer;
 mod tyre;
+mod tyre_rig;
 mod verify;
