@@ -17,9 +17,10 @@ use std::path::Path;
 pub const CSV_FILES: [&str; 4] =
     ["longitudinal.csv", "lateral.csv", "combined_lateral.csv", "combined_longitudinal.csv"];
 
-/// A load as it appears in column and file names: `2000`, `1850.5` (N).
+/// A load as it appears in column and file names: `2000`, `1850.5` (N); shortest round-trip form,
+/// with an exponent below 1e-3 N or from 1e9 N (`5e-324`), so that a name stays short.
 fn load_name(fz_n: f64) -> String {
-    format!("{fz_n}")
+    if fz_n != 0.0 && (fz_n.abs() < 1e-3 || fz_n.abs() >= 1e9) { format!("{fz_n:e}") } else { format!("{fz_n}") }
 }
 
 /// `longitudinal.csv`'s header: `kappa`, then `fx_n_fz_<F_z>` per load (F_x in N at F_z in N).
