@@ -35,8 +35,9 @@ pub const COMBINED_ALPHAS_DEG: [f64; 4] = [0.0, 2.0, 5.0, 10.0];
 pub const MAX_LOADS: usize = 6;
 /// Largest camber magnitude the rig sets (deg): the model clamps camber to ±90°.
 pub const MAX_CAMBER_DEG: f64 = 90.0;
-/// Step of the central differences (unit slip, rad): the truncation error, `(B h)² / 6` of the
-/// slope with `B` about 10-20, is below 1e-5, the rounding error below 1e-9 of it.
+/// Step of the central differences (unit slip, rad). Near zero slip
+/// `F ≈ K (x - (1 + E + C²/2) B² x³ / 3)`, so the truncation error is `(1 + E + C²/2)(B h)² / 3`
+/// of the slope: below 1e-5 for B up to 20 and `1 + E + C²/2` up to 3; rounding adds below 1e-9.
 const DIFF_STEP: f64 = 1e-4;
 
 /// What the rig is asked: the wheel loads and the camber of every sweep.
