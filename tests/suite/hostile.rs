@@ -632,6 +632,38 @@ fn a_study_says_how_long_it_will_take_and_one_of_hours_needs_yes() {
     assert!(out.join("summary.json").exists());
 }
 
+#[test]
+fn a_speed_programme_longer_than_its_road_says_so() {
+    // Issue 18 item 12: a stop at 0.01 m/s^2 (inside the documented range) and a fishhook at 150
+    // mph ended with "left the road surface at x = <road end>", naming no cause. The stop is now
+    // checked against the road when the file is read (v^2 / 2a after `stop_after_m`); a run that
+    // reaches the road's end says so, at what speed, and what to look at.
+    let dir = scratch("hostile", "road-end");
+    let m = manoeuvres_in(&dir);
+    let slow = edited_copy(
+        &m,
+        "manoeuvres/iso3888-1.toml",
+        "slow.toml",
+        "stop_after_m = 330.0",
+        "stop_after_m = 330.0\nstop_decel_m_s2 = 0.01",
+    );
+    fails_with(
+        &ridelab(&["check", s(&slow)]),
+        &["slow.toml", "speed.stop_decel_m_s2", "needs 25031 m of road", "the road is 420 m (road.length_m)"],
+    );
+    let fast = edited_copy(
+        &m,
+        "manoeuvres/fishhook.toml",
+        "fast.toml",
+        "speeds_mph = [35.0, 40.0, 45.0, 47.5, 50.0]",
+        "speeds_mph = [150.0]",
+    );
+    fails_with(
+        &ridelab(&["run", s(&fast), "--no-recording", "--out", s(&dir.join("o"))]),
+        &["reached the end of the 240 m road still at", "road.length_m"],
+    );
+}
+
 /// The small study S of issue 18 (one speed, `realisations = 1`, `duration_s = 3`, `grid_n = 3`)
 /// in `dir/name`, on the shipped van, with `top` among its top-level keys and `roads` as its
 /// `[[road]]` tables.

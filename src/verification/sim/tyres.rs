@@ -119,8 +119,22 @@ impl Simulation {
     /// The ground below wheel `k`'s centre; an error when the wheel has left the road.
     fn ground_below(&self, k: usize, centre: Vector) -> Result<SurfaceContact> {
         self.road.contact_below(arr(centre)).ok_or_else(|| {
+            let at = format!("t = {:.3} s, wheel {}", self.t_s, CORNERS[k]);
+            if centre.x >= self.road.length_m() {
+                // The end of the road, not its edge: the speed programme drove further than the
+                // road is long (a stop that did not stop, a search speed too high for its course).
+                let v = self.previous.velocity[0].x;
+                return Error::numerical(
+                    at,
+                    format!(
+                        "reached the end of the {:.0} m road still at {:.1} km/h: the speed programme needs a longer road (road.length_m), or the brakes did not slow the vehicle as the stop asks (speed.stop_decel_m_s2, the vehicle's brake torque rate and ABS band)",
+                        self.road.length_m(),
+                        3.6 * v
+                    ),
+                );
+            }
             Error::numerical(
-                format!("t = {:.3} s, wheel {}", self.t_s, CORNERS[k]),
+                at,
                 format!(
                     "left the road surface at x = {:.1} m, y = {:.1} m (the road is {:.1} m wide)",
                     centre.x,
