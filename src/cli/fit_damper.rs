@@ -26,6 +26,13 @@ struct FitFile<'a> {
 }
 
 pub fn run(a: Args) -> Result<()> {
+    if std::fs::canonicalize(&a.data).ok().is_some_and(|d| std::fs::canonicalize(&a.out).ok() == Some(d)) {
+        return Err(ridelab::Error::input(
+            &a.out,
+            "out",
+            "is the input data file: the fit would overwrite its own data",
+        ));
+    }
     let table = Table::read(&a.data, &["v_m_s", "f_n"])?;
     let fit = fit_exponential_damper(table.column("v_m_s"), table.column("f_n")).in_file(&a.data)?;
     let doc = FitFile { damper: fit.spec(), fit: &fit };

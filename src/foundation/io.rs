@@ -273,7 +273,7 @@ impl Table {
             return Err(Error::input(
                 path,
                 "header",
-                format!("expected columns `{}`, found `{}`", expected.join(","), names.join(",")),
+                format!("expected columns `{}`, found {:?}", expected.join(","), names.join(",")),
             ));
         }
         let mut columns = vec![Vec::new(); names.len()];
@@ -288,7 +288,8 @@ impl Table {
             }
             for ((col, cell), name) in columns.iter_mut().zip(&cells).zip(&names) {
                 let v: f64 = cell.parse().map_err(|_| {
-                    Error::input(path, format!("line {line_no}: {name}"), format!("`{cell}` is not a number"))
+                    // Escaped, so that a NUL or another control character shows in the message.
+                    Error::input(path, format!("line {line_no}: {name}"), format!("{cell:?} is not a number"))
                 })?;
                 if !v.is_finite() {
                     return Err(Error::input(

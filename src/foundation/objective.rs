@@ -243,13 +243,15 @@ pub enum Combination {
     /// Weighted mean over every case and realisation.
     #[default]
     WeightedMean,
-    /// The worst case: the largest of the cases' objectives, each a mean over its realisations.
+    /// The worst case: the largest of the cases' objectives, each a mean over its realisations,
+    /// over the cases of non-zero weight.
     WorstCase,
 }
 
 impl Combination {
     /// Combines `(case, weight, objective)` rows (a case may have several rows, one per road
-    /// realisation): `sum w j / sum w`, or the largest over the cases of each case's mean.
+    /// realisation): `sum w j / sum w`, or the largest over the cases of weight > 0 of each case's
+    /// mean.
     pub fn combine(self, rows: impl IntoIterator<Item = (usize, f64, f64)>) -> f64 {
         match self {
             Combination::WeightedMean => {
@@ -262,7 +264,8 @@ impl Combination {
             }
             Combination::WorstCase => {
                 let mut per_case: Vec<(f64, usize)> = Vec::new();
-                for (case, _, j) in rows {
+                // A case of weight 0 is in the study to be reported, not to decide the optimum.
+                for (case, _, j) in rows.into_iter().filter(|(_, w, _)| *w != 0.0) {
                     if per_case.len() <= case {
                         per_case.resize(case + 1, (0.0, 0));
                     }

@@ -275,10 +275,7 @@ pub fn terminal_lines(
         out.push(format!("  base       {}", describe(model, &opt.initial)));
         out.push(format!("  optimised  {}", describe(model, &opt.best)));
         out.push(format!("  grid best  {}  ({} x {})", describe(model, &map.best), map.n, map.n));
-        out.push(format!(
-            "  SLSQP {} the grid's best cell",
-            if a.agrees_with_grid { "agrees with" } else { "DISAGREES with" }
-        ));
+        out.push(format!("  {}", cross_check_words(a, " with the grid's best cell")));
         if let Some(sp) = &a.spread {
             out.push(format!(
                 "  optimum per realisation ({}): spring {}, damper {}",
@@ -375,7 +372,7 @@ pub fn study_report(file: &StudyFile, study: &Study) -> String {
             a.grid.n,
             a.grid.best.scales.spring,
             a.grid.best.scales.damper,
-            if a.agrees_with_grid { "SLSQP agrees" } else { "SLSQP DISAGREES" }
+            cross_check_words(a, "")
         );
         if let Some(sp) = &a.spread {
             let _ = writeln!(
@@ -457,4 +454,17 @@ pub fn written_lines(out: &Path, verified: bool) -> Vec<String> {
         out.join("summary.json").display()
     ));
     lines
+}
+
+/// SLSQP against the grid in words: agrees, disagrees (each followed by `what`), or a grid too
+/// coarse to tell.
+fn cross_check_words(a: &AxleStudy, what: &str) -> String {
+    let min = crate::seed::study::MIN_CROSS_CHECK_GRID_N;
+    if a.grid.n < min {
+        format!("the {n} x {n} grid is too coarse to cross-check SLSQP (give grid_n >= {min})", n = a.grid.n)
+    } else if a.agrees_with_grid {
+        format!("SLSQP agrees{what}")
+    } else {
+        format!("SLSQP DISAGREES{what}")
+    }
 }

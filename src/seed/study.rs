@@ -162,10 +162,18 @@ pub fn axle_curves(vehicle: &Vehicle, objective: &Objective, opt: &Optimum) -> A
     AxleCurves::new(objective.problem.model.name(), spec, opt.best.scales, opt.initial.objective, opt.best.objective)
 }
 
-/// Whether SLSQP's optimum agrees with the grid's best cell: within one cell in each scale and
-/// no worse than it to 0.1 %.
+/// Fewest grid points per axis that cross-check SLSQP: on a coarser grid "within one cell" is a
+/// quarter of the bounds or more (3 x 3: a whole half), which any optimum meets.
+pub const MIN_CROSS_CHECK_GRID_N: usize = 9;
+
+/// Whether SLSQP's optimum agrees with the grid's best cell: a grid of at least
+/// [`MIN_CROSS_CHECK_GRID_N`] points per axis, the optimum within one cell in each scale and no
+/// worse than the cell to 0.1 %.
 pub fn agrees_with_grid(objective: &Objective, opt: &Optimum, map: &GridMap) -> bool {
     let n = map.n;
+    if n < MIN_CROSS_CHECK_GRID_N {
+        return false;
+    }
     let p = &objective.problem;
     let step_s = (p.spring_bounds.1 - p.spring_bounds.0) / (n - 1) as f64;
     let step_d = (p.damper_bounds.1 - p.damper_bounds.0) / (n - 1) as f64;

@@ -399,6 +399,30 @@ impl Study {
         };
         let road_names: Vec<String> =
             spec.road.iter().map(|r| r.name.clone().unwrap_or_else(|| spectrum_name(&r.spectrum))).collect();
+        // Each level once: two of the same name made two cases of one name in every table.
+        let first_twice = |names: &[String]| {
+            names
+                .iter()
+                .enumerate()
+                .find_map(|(i, n)| names[..i].iter().position(|m| m == n).map(|j| (i, j, n.clone())))
+        };
+        if let Some((i, j, name)) = first_twice(&road_names) {
+            return Err(Error::invalid(
+                format!("road[{i}].name"),
+                format!("\"{name}\" is also road[{j}]'s name: give each road its own `name`"),
+            ));
+        }
+        let load_names: Vec<String> = loads.iter().filter_map(|(l, _, _)| l.clone()).collect();
+        if let Some((i, j, name)) = first_twice(&load_names) {
+            return Err(Error::invalid(
+                format!("load[{i}].case"),
+                format!("\"{name}\" is given twice (also load[{j}])"),
+            ));
+        }
+        let speed_names: Vec<String> = spec.speed.iter().map(|s| format!("{} km/h", s.kmh)).collect();
+        if let Some((i, j, name)) = first_twice(&speed_names) {
+            return Err(Error::invalid(format!("speed[{i}].kmh"), format!("{name} is given twice (also speed[{j}])")));
+        }
         let mut cases = Vec::new();
         for (ri, r) in spec.road.iter().enumerate() {
             for s in &spec.speed {

@@ -630,6 +630,56 @@ fn a_study_says_how_long_it_will_take_and_one_of_hours_needs_yes() {
         "{err}"
     );
     assert!(out.join("summary.json").exists());
+    // Issue 18, minor: "SLSQP agrees with the grid's best cell" was claimed on S's 3 x 3 grid,
+    // whose cells are half the bounds wide.
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("the 3 x 3 grid is too coarse to cross-check SLSQP (give grid_n >= 9)"), "{said}");
+    assert!(!said.contains("SLSQP agrees"), "{said}");
+}
+
+#[test]
+fn the_minor_list_of_issue_18() {
+    let dir = scratch("hostile", "minor");
+    let out = dir.join("o");
+    // Two roads of one name (two unnamed class B roads), a load case or a speed given twice:
+    // cases of one name in every table.
+    let twice = small_study(&dir, "roads.toml", "", &format!("{GOOD_ROAD}\n{GOOD_ROAD}"));
+    fails_with(
+        &ridelab(&["study", "--study", s(&twice), "--out", s(&out)]),
+        &["roads.toml", "road[1].name", "\"ISO 8608 class B\" is also road[0]'s name"],
+    );
+    let loads = small_study(
+        &dir,
+        "loads.toml",
+        "",
+        &format!("{GOOD_ROAD}\n[[load]]\ncase = \"full payload\"\n[[load]]\ncase = \"full payload\"\n"),
+    );
+    fails_with(
+        &ridelab(&["study", "--study", s(&loads), "--out", s(&out)]),
+        &["loads.toml", "load[1].case", "given twice"],
+    );
+    // Under worst_case a case of weight 0 decided the optimum.
+    use ridelab::foundation::objective::Combination;
+    assert_eq!(Combination::WorstCase.combine([(0, 1.0, 1.0), (1, 0.0, 5.0), (1, 0.0, 7.0)]), 1.0);
+    assert_eq!(Combination::WorstCase.combine([(0, 1.0, 1.0), (1, 2.0, 5.0), (1, 2.0, 7.0)]), 6.0);
+    // A dangling symlink as --out said "File exists".
+    let dangling = dir.join("dangling");
+    std::os::unix::fs::symlink(dir.join("nowhere"), &dangling).unwrap();
+    fails_with(
+        &ridelab(&["optimise", "quarter", "--no-recording", "--out", s(&dangling)]),
+        &["dangling", "out", "symbolic link to nothing"],
+    );
+    // `fit-damper D.csv --out D.csv` overwrote its input; a NUL byte in a CSV was invisible.
+    let csv = dir.join("d.csv");
+    let data = "v_m_s,f_n\n-0.5,-900\n-0.1,-200\n0.1,250\n0.5,1100\n1.0,2500\n";
+    std::fs::write(&csv, data).unwrap();
+    fails_with(&ridelab(&["fit-damper", s(&csv), "--out", s(&csv)]), &["d.csv", "out", "is the input data file"]);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), data, "the input is untouched");
+    std::fs::write(&csv, "v_m_s,f_n\n0.1,2\x005\n").unwrap();
+    fails_with(
+        &ridelab(&["fit-damper", s(&csv), "--out", s(&dir.join("f.toml"))]),
+        &["d.csv", "line 2: f_n", "\"2\\05\" is not a number"],
+    );
 }
 
 #[test]
