@@ -287,7 +287,7 @@ fn a_command_that_fails_midway_leaves_no_output_behind() {
     let m = manoeuvres_in(&dir);
     let narrow = edited_copy(&m, "manoeuvres/fishhook.toml", "short.toml", "length_m = 240.0", "length_m = 80.0");
     let out = dir.join("out");
-    fails_with(&ridelab(&["run", s(&narrow), "--out", s(&out)]), &["left the road surface"]);
+    fails_with(&ridelab(&["run", s(&narrow), "--out", s(&out)]), &["reached the end of the 80 m road"]);
     assert!(!out.exists(), "a failed run leaves no output directory");
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()

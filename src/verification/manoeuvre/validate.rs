@@ -85,26 +85,6 @@ impl ManoeuvreSpec {
                 return Err(Error::invalid("speed.stop_decel_m_s2", format!("must lie in (0, 15] m/s^2, got {a}")));
             }
         }
-        // A stop must fit on the road: from the fastest entry speed at the asked deceleration,
-        // v^2 / (2 a), after the point where it starts.
-        if let Some(x) = self.speed.stop_after_m {
-            let top_kmh = match (&self.speed.target_kmh, &self.speed.search) {
-                (Some(v), _) => self.speed.ramp_to_kmh.unwrap_or(*v).max(*v),
-                (None, Some(search)) => search.speeds().iter().map(|s| s.entry_kmh).fold(0.0, f64::max),
-                (None, None) => 0.0,
-            };
-            let (v, a) = (top_kmh / 3.6, self.speed.stop_decel_m_s2());
-            let need = x + v * v / (2.0 * a) + 10.0;
-            if need.is_finite() && need > self.road.length_m {
-                return Err(Error::invalid(
-                    "speed.stop_decel_m_s2",
-                    format!(
-                        "a stop from {top_kmh:.0} km/h at {a} m/s^2 after {x} m needs {need:.0} m of road (with 10 m to spare), the road is {} m (road.length_m): ask a harder stop or give a longer road",
-                        self.road.length_m
-                    ),
-                ));
-            }
-        }
         match (self.speed.target_kmh, &self.speed.search) {
             (Some(v), None) => check_range("speed.target_kmh", v, 1.0, 250.0).map(|_| ()),
             (None, Some(search)) => self.validate_search(search),
@@ -113,7 +93,29 @@ impl ManoeuvreSpec {
                 "give either `target_kmh` or `search` (the search sets the entry speed), not both",
             )),
             (None, None) => Err(Error::invalid("speed.target_kmh", "missing (or give an entry-speed `search`)")),
+        }?;
+        // A stop must fit on the road: from the target speed (the ramp's top) at the asked
+        // deceleration, v^2 / (2 a), after the point where it starts. (A search is not refused
+        // here: it ends at its first failure, and a run that reaches the road's end says so.)
+        if let (Some(x), Some(v_kmh)) = (self.speed.stop_after_m, self.speed.target_kmh) {
+            let top_kmh = self.speed.ramp_to_kmh.unwrap_or(v_kmh).max(v_kmh);
+            let (v, a) = (top_kmh / 3.6, self.speed.stop_decel_m_s2());
+            let need = x + v * v / (2.0 * a) + 10.0;
+            if need.is_finite() && need > self.road.length_m {
+                let (key, given) = match self.speed.stop_decel_m_s2 {
+                    Some(_) => ("speed.stop_decel_m_s2", ""),
+                    None => ("speed.stop_after_m", " (the default deceleration)"),
+                };
+                return Err(Error::invalid(
+                    key,
+                    format!(
+                        "a stop from {top_kmh:.0} km/h at {a} m/s^2{given} after {x} m needs {need:.0} m of road (with 10 m to spare), the road is {} m (road.length_m): ask a harder stop, stop earlier or give a longer road",
+                        self.road.length_m
+                    ),
+                ));
+            }
         }
+        Ok(())
     }
 
     /// The course's own dimensions, and that the road holds it.
