@@ -93,6 +93,10 @@ const FLAGS: &[(&str, &str)] = &[
     ("spring_bounds", "--spring-bounds"),
     ("damper_bounds", "--damper-bounds"),
     ("esc", "--esc"),
+    // The manufacturability limits (`Objective::check_feasible`).
+    ("constraints.min_travel_to_bump_m", "--min-travel-to-bump-m"),
+    ("constraints.min_damper_force_1ms_n", "--damper-force-1ms-n"),
+    ("constraints.max_damper_force_1ms_n", "--damper-force-1ms-n"),
     ("load_case", "--load-case"),
     // `ridelab tyre`'s rig settings (`RigSettings::validate`).
     ("fz", "--fz"),

@@ -1,7 +1,7 @@
 //! `ridelab optimise` and `ridelab grid`: one axle of the seed's method, by SLSQP or on a grid,
 //! with its outputs.
 
-use crate::foundation::error::Result;
+use crate::foundation::error::{InFile, Result};
 use crate::foundation::io::StagedDir;
 use crate::foundation::progress::Progress;
 use crate::foundation::vehicle::Vehicle;
@@ -35,7 +35,8 @@ pub fn optimise(
     progress: &Progress,
 ) -> Result<Optimisation> {
     let vehicle = super::loaded_vehicle(vehicle_path, load_case, None)?;
-    let objective = Objective::new(&vehicle, problem)?;
+    // A constraint no design meets names its key; the command line names its flag.
+    let objective = Objective::new(&vehicle, problem).on_command_line()?;
     let optimum = slsqp(&objective, max_iterations, "SLSQP", progress)?;
     let staged = StagedDir::new(out)?;
     staged.fill(|dir| {
@@ -63,7 +64,8 @@ pub fn grid(
     progress: &Progress,
 ) -> Result<(Objective, GridMap)> {
     let vehicle = super::loaded_vehicle(vehicle_path, load_case, None)?;
-    let objective = Objective::new(&vehicle, problem)?;
+    // A constraint no design meets names its key; the command line names its flag.
+    let objective = Objective::new(&vehicle, problem).on_command_line()?;
     let map = grid_map(&objective, n, "grid", progress)?;
     let staged = StagedDir::new(out)?;
     staged.fill(|dir| {

@@ -178,6 +178,7 @@ impl Objective {
             skip,
             base: Indices::UNIT,
         };
+        obj.check_feasible()?;
         let bases = obj.case_indices(&[Scales::default()], None);
         for (c, base) in obj.cases.iter().zip(&bases) {
             let base = base[0];
@@ -409,6 +410,45 @@ impl Objective {
             }
         }
         g
+    }
+
+    /// The keys of the manufacturability limits given, in the order of [`Objective::constraints`].
+    fn constraint_keys(&self) -> Vec<&'static str> {
+        let c = &self.problem.constraints;
+        [
+            (c.min_travel_to_bump_m.is_some(), "constraints.min_travel_to_bump_m"),
+            (c.min_damper_force_1ms_n.is_some(), "constraints.min_damper_force_1ms_n"),
+            (c.max_damper_force_1ms_n.is_some(), "constraints.max_damper_force_1ms_n"),
+        ]
+        .into_iter()
+        .filter_map(|(given, key)| given.then_some(key))
+        .collect()
+    }
+
+    /// Each manufacturability limit is met by some design within the bounds, or the limit's key
+    /// is named ([`Error::Invalid`]). The limits are monotone in the scales (the damper force at
+    /// 1 m/s grows with the damper scale, the static travel to the bump stop with the spring
+    /// scale), so one broken at every corner of the bounds is broken everywhere in them: SLSQP
+    /// would search in vain ("found no design meeting the constraints", naming none).
+    fn check_feasible(&self) -> Result<()> {
+        let p = &self.problem;
+        let (s, d) = (p.spring_bounds, p.damper_bounds);
+        let corners = [(s.0, d.0), (s.0, d.1), (s.1, d.0), (s.1, d.1)];
+        let g: Vec<Vec<f64>> =
+            corners.iter().map(|&(spring, damper)| self.constraints(Scales { spring, damper })).collect();
+        for (k, key) in self.constraint_keys().into_iter().enumerate() {
+            let least = g.iter().map(|g| g[k]).fold(f64::INFINITY, f64::min);
+            if !(least <= 1e-12) {
+                return Err(Error::invalid(
+                    key,
+                    format!(
+                        "no design within the bounds (spring scale {:?}, damper scale {:?}) meets it in every load case; widen the bounds or relax the limit",
+                        s, d
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn constraints_of(&self, vehicle: &Vehicle, scales: Scales) -> Vec<f64> {

@@ -589,7 +589,7 @@ impl Study {
                 });
             }
         }
-        Objective::from_cases(self.problem(model), inputs, self.spec.combine)
+        Objective::from_cases(self.problem(model), inputs, self.spec.combine).in_file(&self.path)
     }
 
     /// The axle `model` optimises.

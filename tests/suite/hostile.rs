@@ -662,6 +662,17 @@ fn the_minor_list_of_issue_18() {
     use ridelab::foundation::objective::Combination;
     assert_eq!(Combination::WorstCase.combine([(0, 1.0, 1.0), (1, 0.0, 5.0), (1, 0.0, 7.0)]), 1.0);
     assert_eq!(Combination::WorstCase.combine([(0, 1.0, 1.0), (1, 2.0, 5.0), (1, 2.0, 7.0)]), 6.0);
+    // Constraints no design within the bounds meets: SLSQP searched and said "found no design
+    // meeting the constraints", naming neither the file nor the key.
+    let strict = small_study(&dir, "strict.toml", "[constraints]\nmax_damper_force_1ms_n = 1.0", GOOD_ROAD);
+    fails_with(
+        &ridelab(&["study", "--study", s(&strict), "--out", s(&out)]),
+        &["strict.toml", "constraints.max_damper_force_1ms_n", "no design within the bounds"],
+    );
+    fails_with(
+        &ridelab(&["optimise", "quarter", "--min-travel-to-bump-m", "0.5", "--out", s(&out)]),
+        &["--min-travel-to-bump-m: constraints.min_travel_to_bump_m: no design within the bounds"],
+    );
     // A dangling symlink as --out said "File exists".
     let dangling = dir.join("dangling");
     std::os::unix::fs::symlink(dir.join("nowhere"), &dangling).unwrap();
