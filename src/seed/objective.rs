@@ -438,7 +438,7 @@ impl Objective {
             corners.iter().map(|&(spring, damper)| self.constraints(Scales { spring, damper })).collect();
         for (k, key) in self.constraint_keys().into_iter().enumerate() {
             let least = g.iter().map(|g| g[k]).fold(f64::INFINITY, f64::min);
-            if !(least <= 1e-12) {
+            if least.is_nan() || least > 1e-12 {
                 return Err(Error::invalid(
                     key,
                     format!(
