@@ -7,7 +7,7 @@ use crate::common;
 
 use re_chunk::Chunk;
 use ridelab::foundation::vehicle::Vehicle;
-use ridelab::report::recording::Recording;
+use ridelab::report::recording::{Recording, SCENE_EVERY, SERIES_BUCKET, decimate};
 use ridelab::verification::manoeuvre::{Manoeuvre, ManoeuvreSpec};
 use ridelab::verification::procedure::{RunResult, run_single};
 use std::collections::BTreeSet;
@@ -24,7 +24,7 @@ fn recording_decodes_and_holds_the_documented_entities() {
     let result = RunResult::judge(&m, &v, run_single(&m, &full).unwrap());
     let path = std::env::temp_dir().join(format!("ridelab-rec-{}.rrd", std::process::id()));
     let rec = Recording::create(&path, "ridelab test").unwrap();
-    rec.log_run("default/ride", &v, &result, 10).unwrap();
+    rec.log_run("default/ride", &v, &result, SCENE_EVERY).unwrap();
     rec.finish().unwrap();
 
     let reader = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
@@ -67,12 +67,95 @@ fn recording_decodes_and_holds_the_documented_entities() {
     ] {
         assert!(entities.contains(e), "{e} missing; found {entities:?}");
     }
-    // Every 1 kHz sample of the time series is there, without the metrics window's bracket.
-    assert_eq!(rows, result.run.telemetry.states.len());
+    // The time series min-max decimated, without the metrics window's bracket: about two rows a
+    // bucket of 40 samples.
     let states = &result.run.telemetry.states;
+    assert!(rows <= 2 * states.len().div_ceil(SERIES_BUCKET) + 2 && rows >= states.len() / SERIES_BUCKET, "{rows}");
     let w = &result.metrics.window;
     let marked = w.from_s > states[0].t_s || w.to_s < states[states.len() - 1].t_s;
     assert_eq!(entities.contains("/default/ride/series/roll_deg/window"), marked, "{w:?}");
+}
+
+/// Min-max decimation keeps, of each bucket, its smallest and largest sample at their own
+/// times, the first and the last sample, and a bucket with a NaN whole: checked on a hand-made
+/// series against the extremes counted by hand.
+#[test]
+fn decimation_keeps_every_bucket_extreme() {
+    // Buckets of 4: [0 1 2 3] [4 5 6 7] [8 9]: a one-sample spike at 5, a dip at 2, a NaN at 9.
+    let v = [0.0, 0.1, -3.0, 0.2, 0.3, 9.0, 0.4, 0.5, 0.6, f64::NAN];
+    assert_eq!(decimate(&v, 4), vec![0, 2, 3, 4, 5, 8, 9]);
+    // A constant stretch is one sample a bucket, the last sample kept.
+    assert_eq!(decimate(&[1.0; 10], 4), vec![0, 4, 8, 9]);
+    assert_eq!(decimate(&[], 4), Vec::<usize>::new());
+    assert_eq!(decimate(&[2.0], 4), vec![0]);
+    // A sine of 1.37 Hz at 1 kHz with a 1 ms spike: the extremes over every run of whole buckets
+    // are those of the series.
+    let mut x: Vec<f64> = (0..10_000).map(|i| (2.0 * std::f64::consts::PI * 1.37e-3 * i as f64).sin()).collect();
+    x[7_321] = 4.0;
+    let kept = decimate(&x, 40);
+    assert!(kept.windows(2).all(|w| w[0] < w[1]) && kept.len() <= 2 * 250 + 2, "{}", kept.len());
+    for (from, to) in [(0, 10_000), (40, 400), (7_280, 7_360), (9_960, 10_000)] {
+        let max = x[from..to].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let min = x[from..to].iter().copied().fold(f64::INFINITY, f64::min);
+        let kept: Vec<f64> = kept.iter().filter(|&&i| (from..to).contains(&i)).map(|&i| x[i]).collect();
+        assert_eq!(kept.iter().copied().fold(f64::NEG_INFINITY, f64::max), max, "{from}..{to}");
+        assert_eq!(kept.iter().copied().fold(f64::INFINITY, f64::min), min, "{from}..{to}");
+    }
+}
+
+/// A run recording's time series keep the extremes of the 1 kHz telemetry (a user reading the
+/// peak roll, roll rate or lateral acceleration off the plot reads the simulation's, as the
+/// metrics and figures do), at the telemetry's own sample times; the 3D scene is at 25 Hz; a 6 s
+/// run's file stays small (3.8 MB at 1 kHz and 100 Hz).
+#[test]
+fn run_recording_is_decimated_keeping_the_extremes() {
+    let file = Path::new("manoeuvres/step-steer.toml");
+    let v = Vehicle::load(Path::new("vehicles/van.toml")).unwrap();
+    let m = Manoeuvre::new(file, ManoeuvreSpec::load(file).unwrap()).unwrap();
+    let full = ridelab::verification::full_vehicle::FullVehicle::load(&v).unwrap();
+    let result = RunResult::judge(&m, &v, run_single(&m, &full).unwrap());
+    let path = scratch("decimated").join("recording.rrd");
+    let rec = Recording::create(&path, "ridelab test").unwrap();
+    rec.log_run("step-steer", &v, &result, SCENE_EVERY).unwrap();
+    rec.finish().unwrap();
+    let bytes = std::fs::metadata(&path).unwrap().len();
+    assert!(bytes < 1_000_000, "{bytes} bytes");
+    let (chunks, _) = decode(&path);
+    let states = &result.run.telemetry.states;
+    assert!(states.len() > 5_000, "{} samples", states.len());
+    let ns = |s: f64| (s * 1e9).round() as i64;
+    let at: std::collections::BTreeMap<i64, usize> = states.iter().enumerate().map(|(i, s)| (ns(s.t_s), i)).collect();
+    type Value = fn(&ridelab::verification::sim::VehicleState) -> f64;
+    let channels: [(&str, Value); 3] = [
+        ("roll_deg", |s| s.roll_pitch_yaw_rad[0].to_degrees()),
+        ("roll_rate_deg_s", |s| s.angular_velocity_body_rad_s[0].to_degrees()),
+        ("lateral_accel_m_s2", |s| s.acceleration_body_m_s2[1]),
+    ];
+    for (entity, value) in channels {
+        let full: Vec<f64> = states.iter().map(value).collect();
+        let kept = scalars(&chunks, &format!("/step-steer/series/{entity}"), "sim_time");
+        assert!(kept.len() <= 2 * states.len().div_ceil(SERIES_BUCKET) + 2, "{entity}: {} rows", kept.len());
+        // At the telemetry's sample times, with its values bit for bit.
+        for (time, v) in &kept {
+            let (_, &i) = at.range(time - 500..=time + 500).next().unwrap_or_else(|| panic!("{entity}: {time} ns"));
+            assert_eq!(*v, full[i], "{entity} at {time} ns");
+        }
+        let (lo, hi) = full.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+        let (klo, khi) = kept.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &(_, v)| (l.min(v), h.max(v)));
+        assert_eq!((klo, khi), (lo, hi), "{entity}: the extremes of the 1 kHz series");
+        assert!(hi - lo > 0.1, "{entity}: a series that moves ({lo} to {hi})");
+    }
+    // The scene every SCENE_EVERY-th sample: 25 Hz.
+    let frames: Vec<i64> = of(&chunks, "/step-steer/world/chassis")
+        .iter()
+        .filter_map(|c| {
+            c.timelines().get(&re_log_types::TimelineName::from("sim_time")).map(|t| t.times_raw().to_vec())
+        })
+        .flatten()
+        .collect();
+    assert_eq!(frames.len(), states.len().div_ceil(SCENE_EVERY));
+    let steps: BTreeSet<i64> = frames.windows(2).map(|w| (w[1] - w[0] + 500_000) / 1_000_000).collect();
+    assert_eq!(steps, BTreeSet::from([40]), "40 ms between frames");
 }
 
 // Recordings of `ridelab optimise` and `ridelab grid` (README "Recording layout").
@@ -490,5 +573,70 @@ fn verify_recording_has_a_blueprint_overlaying_default_and_optimised() {
     let names = override_names(&rec.blueprint);
     for name in ["default", "optimised", "default fl", "optimised rr"] {
         assert!(names.contains(name), "no trace named {name}: {names:?}");
+    }
+}
+
+/// The bytes of a recording by entity: `RIDELAB_RRD=file.rrd cargo test --release --test suite
+/// recording::size_breakdown -- --ignored --nocapture` (docs/performance.md). Each message is
+/// encoded again as the file holds it (LZ4-compressed protobuf, rerun's own encoder), so the
+/// parts add up to the file's size less its header and footer; a run's prefix and the corners
+/// are folded away (`default/fishhook/series/tyre_fz_n/fl` counts as `series/tyre_fz_n/*`).
+#[test]
+#[ignore = "a measurement: set RIDELAB_RRD"]
+fn size_breakdown() {
+    use rerun::external::re_build_info::CrateVersion;
+    use rerun::external::re_log_encoding::{Encoder, EncodingOptions};
+    use std::collections::BTreeMap;
+    let Ok(path) = std::env::var("RIDELAB_RRD") else { return };
+    let reader = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+    let mut by_entity = BTreeMap::<String, (u64, usize)>::new();
+    let empty = Encoder::encode_into(
+        CrateVersion::LOCAL,
+        EncodingOptions::PROTOBUF_COMPRESSED,
+        std::iter::empty::<re_chunk::ChunkResult<re_log_types::LogMsg>>(),
+        &mut Vec::new(),
+    )
+    .unwrap();
+    let mut total = 0u64;
+    for msg in re_log_encoding::DecoderApp::decode_eager(reader).expect("an rrd file") {
+        let msg = msg.expect("decodes");
+        let bytes = Encoder::encode_into(
+            CrateVersion::LOCAL,
+            EncodingOptions::PROTOBUF_COMPRESSED,
+            [Ok::<_, re_chunk::ChunkError>(&msg)],
+            &mut Vec::new(),
+        )
+        .unwrap()
+            - empty;
+        total += bytes;
+        let (key, rows) = match &msg {
+            re_log_types::LogMsg::ArrowMsg(store, arrow) => {
+                let chunk = Chunk::from_arrow_msg(arrow).expect("a chunk");
+                let entity = chunk.entity_path().to_string();
+                let key = if store.kind() == re_log_types::StoreKind::Blueprint {
+                    "(blueprint)".to_string()
+                } else {
+                    let parts: Vec<&str> = entity.split('/').collect();
+                    let at = parts.iter().position(|p| ["world", "series", "psd"].contains(p));
+                    let folded = at.map_or(entity.clone(), |i| parts[i..].join("/"));
+                    match folded.rsplit_once('/') {
+                        Some((head, "fl" | "fr" | "rl" | "rr")) => format!("{head}/*"),
+                        _ => folded,
+                    }
+                };
+                (key, chunk.num_rows())
+            }
+            _ => ("(other messages)".to_string(), 0),
+        };
+        let e = by_entity.entry(key).or_default();
+        e.0 += bytes;
+        e.1 += rows;
+    }
+    let file = std::fs::metadata(&path).unwrap().len();
+    println!("{path}: {file} bytes, {total} in messages");
+    let mut rows: Vec<_> = by_entity.into_iter().collect();
+    rows.sort_by(|a, b| b.1.0.cmp(&a.1.0).then(a.0.cmp(&b.0)));
+    for (entity, (bytes, n)) in rows {
+        println!("| `{entity}` | {bytes} | {:.1} % | {n} |", 100.0 * bytes as f64 / total as f64);
     }
 }

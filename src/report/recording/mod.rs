@@ -5,14 +5,18 @@
 //! - `/` (static): `ViewCoordinates` right-handed z-up, where every 3D view finds it whatever its
 //!   origin (the viewer looks at the origin and its ancestors, so `world` reached no view of the
 //!   `<p>/world` trees);
-//! - `<p>/world/road` (static): road surface mesh, 1 m x 0.5 m cells;
+//! - `<p>/world/road` (static): road surface mesh, 1 m x 0.5 m cells (a stretch of identical
+//!   cross-sections, a flat road, in one cell along the road);
 //! - `<p>/world/cones` (static): cone points; `<p>/world/path` (static): reference path;
-//! - `<p>/world/chassis` (`sim_time`): chassis pose; `<p>/world/chassis/body` (static): box;
-//! - `<p>/world/wheels/{fl,fr,rl,rr}` (`sim_time`): wheel-centre transforms with a cylinder;
-//! - `<p>/world/tyre_forces` (`sim_time`): tyre force arrows at the contact points (1 kN = 0.25 m);
+//! - `<p>/world/chassis` (`sim_time`, 25 Hz: `SCENE_EVERY`): chassis pose;
+//!   `<p>/world/chassis/body` (static): box;
+//! - `<p>/world/wheels/{fl,fr,rl,rr}` (`sim_time`, 25 Hz): wheel-centre transforms with a cylinder;
+//! - `<p>/world/tyre_forces` (`sim_time`, 25 Hz): tyre force arrows at the contact points
+//!   (1 kN = 0.25 m);
 //! - `<p>/series/{roll_deg, roll_rate_deg_s, yaw_rate_deg_s, lateral_accel_m_s2, handwheel_deg,
 //!   speed_m_s}` and `<p>/series/tyre_fz_n/{fl,...}`, `<p>/series/travel_mm/{fl,...}`
-//!   (`sim_time`, every 1 kHz sample; `CHANNELS`); `<p>/series/<name>/window` (`sim_time`): a
+//!   (`sim_time`, the 1 kHz samples min-max decimated: the smallest and largest of every 40 ms,
+//!   `SERIES_BUCKET`, `decimate`; `CHANNELS`); `<p>/series/<name>/window` (`sim_time`): a
 //!   bracket over the metrics window, where that is not the whole run;
 //! - `<p>/psd/body_db/{fl,...}`, `<p>/psd/wheel_db/{fl,...}` (static): Welch PSDs of vertical
 //!   acceleration as line strips of level (dB re 1 (m/s^2)^2/Hz) against log frequency over the
@@ -22,9 +26,11 @@
 //! histories and grid maps are recorded by [`history`]. A [`Layout`] is a blueprint with the view
 //! properties the Rust 0.36 blueprint builders cannot set (the 3D eye, plot legends).
 
+pub mod decimate;
 pub mod history;
 pub mod run;
 
+pub use decimate::{SERIES_BUCKET, decimate};
 pub use history::{EVALUATION_TIMELINE, ITERATION_TIMELINE, write_history_recording};
 pub use run::{Overlay, SCENE_EVERY, SIM_TIME_TIMELINE, run_blueprint, run_blueprint_with_esc};
 

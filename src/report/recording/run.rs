@@ -1,6 +1,7 @@
 //! Recordings of full-vehicle runs (`ridelab run`, the series and searches, `verify`): the
 //! entity trees of one run under its prefix and the blueprint that lays them out.
 
+use super::decimate::{SERIES_BUCKET, decimate};
 use super::{Layout, Recording, ViewProperties, f32x3, rr_error};
 use crate::foundation::error::Result;
 use crate::foundation::signal::Psd;
@@ -14,8 +15,9 @@ const CORNERS: [&str; 4] = ["fl", "fr", "rl", "rr"];
 
 /// Timeline of a run's scene and time series: simulation time (s).
 pub const SIM_TIME_TIMELINE: &str = "sim_time";
-/// The 3D scene of a run recording is logged every this many 1 kHz samples (100 Hz).
-pub const SCENE_EVERY: usize = 10;
+/// The 3D scene of a run recording is logged every this many 1 kHz samples (25 Hz, the frame
+/// rate of film: the van still moves smoothly when played, at a quarter of the bytes of 100 Hz).
+pub const SCENE_EVERY: usize = 40;
 
 /// A run's sub-trees under its prefix: the 3D scene, the time series and the PSDs.
 const SCENE: &str = "world";
@@ -396,7 +398,7 @@ impl Recording {
     }
 
     /// Logs one run (its course, road, telemetry and metrics) under `prefix`; the 3D scene every
-    /// `scene_every`-th sample.
+    /// `scene_every`-th sample, the time series min-max decimated ([`decimate`], [`SERIES_BUCKET`]).
     pub fn log_run(&self, prefix: &str, vehicle: &Vehicle, result: &RunResult, scene_every: usize) -> Result<()> {
         let (course, road, t, m) = (&result.run.course, &result.run.road, &result.run.telemetry, &result.metrics);
         let e = |x: rerun::RecordingStreamError| rr_error(&self.path, x);
@@ -412,6 +414,14 @@ impl Recording {
                 vertices.push([x as f32, y as f32, road.height_m(x, y) as f32]);
             }
         }
+        // A cross-section inside a stretch of identical ones (a flat road, its flat approach) adds
+        // nothing to the surface: left out, the cells either side of it join, the same plane.
+        let strip = |i: usize| &vertices[i * ny..(i + 1) * ny];
+        let same = |a: usize, b: usize| strip(a).iter().zip(strip(b)).all(|(p, q)| p[2] == q[2]);
+        let kept: Vec<usize> =
+            (0..nx).filter(|&i| i == 0 || i == nx - 1 || !same(i - 1, i) || !same(i, i + 1)).collect();
+        let vertices: Vec<[f32; 3]> = kept.iter().flat_map(|&i| strip(i).to_vec()).collect();
+        let nx = kept.len();
         let mut triangles = Vec::with_capacity(2 * (nx - 1) * (ny - 1));
         for i in 0..nx - 1 {
             for j in 0..ny - 1 {
@@ -501,16 +511,19 @@ impl Recording {
             scene(prefix, "tyre_forces"),
             arrows.columns(std::iter::repeat_n(4usize, frames.len())).map(Iterator::collect),
         )?;
-        // Time series, every sample, as columns.
-        let times = rerun::TimeColumn::new_duration_secs(SIM_TIME_TIMELINE, t.states.iter().map(|s| s.t_s));
+        // Time series, min-max decimated (`SERIES_BUCKET`), as columns.
         let esc = t.states.iter().any(|s| s.esc.is_some());
         let logged = if esc { CHANNELS.len() } else { CHANNELS.len() - ESC_CHANNELS };
         for ch in &CHANNELS[..logged] {
             for (k, entity) in ch.entities(prefix).into_iter().enumerate() {
-                let values = t.states.iter().map(|s| (ch.value)(s, k));
-                let cols =
-                    rerun::Scalars::new(values).columns_of_unit_batches().map_err(|x| rr_error(&self.path, x))?;
-                rec.send_columns(entity, [times.clone()], cols).map_err(|x| rr_error(&self.path, x))?;
+                let values: Vec<f64> = t.states.iter().map(|s| (ch.value)(s, k)).collect();
+                let kept = decimate(&values, SERIES_BUCKET);
+                let times =
+                    rerun::TimeColumn::new_duration_secs(SIM_TIME_TIMELINE, kept.iter().map(|&i| t.states[i].t_s));
+                let cols = rerun::Scalars::new(kept.iter().map(|&i| values[i]))
+                    .columns_of_unit_batches()
+                    .map_err(|x| rr_error(&self.path, x))?;
+                rec.send_columns(entity, [times], cols).map_err(|x| rr_error(&self.path, x))?;
             }
         }
         // The metrics window, where it is not the whole run: a bracket over each plot's range.
