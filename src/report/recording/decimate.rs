@@ -5,7 +5,8 @@
 /// its smallest and its largest value at their own times (see [`decimate`]): on opening, a plot
 /// about 400 px wide spans the whole run, 25 ms a pixel for a 10 s run, so a bucket is a pixel
 /// or two and the plot's extent over every pixel (its peaks) is that of the 1 kHz series.
-/// telemetry.csv and the figures keep every sample; the scene is at `run::SCENE_EVERY`.
+/// The metrics and figures use every sample, telemetry.csv its own rate; the scene is at
+/// `run::SCENE_EVERY`.
 pub const SERIES_BUCKET: usize = 40;
 
 /// The samples of a series kept in a recording: the first and the last, and of each bucket of
