@@ -184,7 +184,8 @@ fn estimate(
     };
     let Some(full) = full else { return Ok(estimate) };
     if let (Some(t), Some(_)) = (&file.spec.full_vehicle, &file.vehicle.spec.full_vehicle) {
-        let rides = 2 * map_rides(t.n, transfer_cases(file).len());
+        // The map rides every operating case on each of its realisations (`transfer_cases`).
+        let rides = 2 * map_rides(t.n, file.cases.len() * t.realisations);
         estimate.full_vehicle_runs += rides;
         estimate.full_vehicle_simulated_s += rides as f64 * file.spec.duration_s;
     }

@@ -361,20 +361,8 @@ fn a_fifo_or_a_device_given_as_a_file_is_refused_at_once() {
     let m = dir.join("m.toml");
     std::fs::write(&m, text).unwrap();
     let out = dir.join("o");
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ridelab"))
-        .args(["run", m.to_str().unwrap(), "--no-recording", "--out", out.to_str().unwrap()])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let started = std::time::Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if started.elapsed().as_secs() > 30 {
-            let _ = child.kill();
-            panic!("ridelab blocked on a FIFO");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    fails_with(&child.wait_with_output().unwrap(), &["road.csv", "not a regular file"]);
+    let o = ridelab_within(&["run", m.to_str().unwrap(), "--no-recording", "--out", out.to_str().unwrap()], 30);
+    fails_with(&o, &["road.csv", "not a regular file"]);
     assert!(!out.exists(), "nothing written");
     fails_with(&ridelab(&["inspect", "--vehicle", "/dev/zero"]), &["/dev/zero", "not a regular file"]);
 }
