@@ -189,7 +189,7 @@ pub fn write_into(dir: &Path, tir: &Path, tyre: &MagicFormula, s: &Sweeps) -> Re
 /// a failure, is as it was ([`StagedDir`]).
 pub fn write(out: &Path, tir: &Path, tyre: &MagicFormula, s: &Sweeps) -> Result<()> {
     let staged = StagedDir::new(out)?;
-    write_into(staged.path(), tir, tyre, s)?;
+    staged.fill(|dir| write_into(dir, tir, tyre, s))?;
     staged.commit()
 }
 
